@@ -1,0 +1,34 @@
+cmake_minimum_required(VERSION 3.22)
+project(scincus VERSION 0.1.0 DESCRIPTION "Neuromechanics of sand-swimming" LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SCINCUS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SCINCUS_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(SCINCUS_BUILD_BENCH "Build the benchmarks" ON)
+
+include(cmake/ScincusModule.cmake)
+include(cmake/Dependencies.cmake)
+
+# Module folders, foundation first. Each defines the library target scincus_<folder>.
+set(SCINCUS_MODULES core tracking emg rft_model dem neuromech report)
+foreach(module IN LISTS SCINCUS_MODULES)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()
+add_subdirectory(apps)
+
+if(SCINCUS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SCINCUS_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

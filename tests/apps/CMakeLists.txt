@@ -1,0 +1,3 @@
+scincus_add_test(apps_tests
+  SOURCES cli_test.cpp
+  DEPENDS scincus_core scincus_test_support)
