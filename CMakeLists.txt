@@ -18,8 +18,10 @@ include(cmake/Dependencies.cmake)
 
 # Module folders, foundation first. Each defines the library target scincus_<folder>.
 set(SCINCUS_MODULES core tracking emg rft_model dem neuromech report)
+# A developer can build a subset while other folders are mid-edit: -DSCINCUS_ONLY="core;emg".
+set(SCINCUS_ONLY "${SCINCUS_MODULES}" CACHE STRING "Module folders to build")
 foreach(module IN LISTS SCINCUS_MODULES)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+  if(module IN_LIST SCINCUS_ONLY AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()
 endforeach()

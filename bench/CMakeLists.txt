@@ -8,7 +8,7 @@ endfunction()
 
 scincus_add_bench(bench_core SOURCES core_bench.cpp DEPENDS scincus_core)
 foreach(module IN ITEMS tracking emg rft_model dem neuromech report)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt AND TARGET scincus_${module})
     add_subdirectory(${module})
   endif()
 endforeach()

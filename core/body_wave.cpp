@@ -1,5 +1,6 @@
 #include "core/body_wave.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -34,20 +35,26 @@ BodyWave::BodyWave(double length_m, double a_over_lambda, double xi, double f_hz
 
   slope_ = kTwoPi * a_over_lambda;  // A k = 2π A/λ, independent of λ
   // Fourier cosine coefficients of g(u) = √(1 + slope² cos² u), period π in u, by the periodic
-  // trapezoid rule (spectrally accurate). g(u) = g0 + Σ g_n cos(2 n u).
-  const int samples = 1024;
-  const int harmonics = 400;
-  std::vector<double> g(samples);
-  for (int j = 0; j < samples; ++j) g[j] = arc_integrand(slope_, kPi * j / samples);
+  // trapezoid rule (spectrally accurate): g(u) = g0 + Σ g_n cos(2 n u). g has branch points at
+  // Im(u) = ±asinh(1/slope), so g_n decays like exp(−2 n asinh(1/slope)); that sets how many
+  // harmonics reach rounding (≈ 30 at A/λ = 0.2, ≈ 125 at A/λ = 1).
+  const double decay = 2.0 * std::asinh(1.0 / std::max(slope_, 1e-300));
+  const int harmonics = std::clamp(int(std::ceil(40.0 / decay)) + 4, 1, 400);
+  int samples = 64;
+  while (samples < 4 * harmonics) samples *= 2;
+  std::vector<double> g(samples), cosine(samples);
+  for (int j = 0; j < samples; ++j) {
+    g[j] = arc_integrand(slope_, kPi * j / samples);
+    cosine[j] = std::cos(kTwoPi * j / samples);  // cos(2 n u_j) = cosine[(n j) mod samples]
+  }
   double g0 = 0.0;
   for (double v : g) g0 += v;
   g0 /= samples;
   arc_factor_ = g0;
-  // The coefficients are computed in units of u; converted to x once λ is known below.
   std::vector<double> gn;
   for (int n = 1; n <= harmonics; ++n) {
     double sum = 0.0;
-    for (int j = 0; j < samples; ++j) sum += g[j] * std::cos(2.0 * n * kPi * j / samples);
+    for (int j = 0; j < samples; ++j) sum += g[j] * cosine[(std::size_t(n) * j) % samples];
     const double coefficient = 2.0 * sum / samples;
     if (std::abs(coefficient) < 1e-17 * g0) break;
     gn.push_back(coefficient);
@@ -63,25 +70,36 @@ BodyWave::BodyWave(double length_m, double a_over_lambda, double xi, double f_hz
 }
 
 double BodyWave::arc_length_at(double x_m) const {
+  // Σ c_n sin(n θ), θ = 2 k x, by the three-term recurrence sin((n+1)θ) = 2 cos θ sin(nθ) −
+  // sin((n−1)θ): one sincos per evaluation instead of one per harmonic.
+  const double theta = 2.0 * k_ * x_m;
+  const double two_cos = 2.0 * std::cos(theta);
+  double previous = 0.0, current = std::sin(theta);
   double sigma = arc_factor_ * x_m;
-  const double u = k_ * x_m;
-  for (std::size_t i = 0; i < arc_sine_coefficients_.size(); ++i) {
-    sigma += arc_sine_coefficients_[i] * std::sin(2.0 * double(i + 1) * u);
+  for (double coefficient : arc_sine_coefficients_) {
+    sigma += coefficient * current;
+    const double next = two_cos * current - previous;
+    previous = current;
+    current = next;
   }
   return sigma;
 }
 
 double BodyWave::x_at_arc_length(double sigma_m) const {
+  if (arc_sine_coefficients_.empty()) return sigma_m / arc_factor_;  // straight body
   // Newton on σ(x) − σ_target; dσ/dx = g(kx) ≥ 1, and σ(x) − arc_factor·x is bounded by about λ/4,
-  // so the start x = σ/arc_factor is close and the iteration converges in a few steps.
-  double x = sigma_m / arc_factor_;
+  // so the start x = σ/arc_factor is close and the iteration converges in a few steps. The
+  // iteration works on the offset within one wavelength, so rounding does not grow with |σ|.
+  const double periods = std::floor(sigma_m / (arc_factor_ * lambda_m_));
+  const double local_sigma = sigma_m - periods * arc_factor_ * lambda_m_;
+  double x = local_sigma / arc_factor_;
   for (int iteration = 0; iteration < 50; ++iteration) {
-    const double residual = arc_length_at(x) - sigma_m;
+    const double residual = arc_length_at(x) - local_sigma;
     const double step = residual / arc_integrand(slope_, k_ * x);
     x -= step;
-    if (std::abs(step) <= 1e-15 * (std::abs(x) + lambda_m_)) break;
+    if (std::abs(step) <= 1e-15 * lambda_m_) break;
   }
-  return x;
+  return x + periods * lambda_m_;
 }
 
 // The snout sits at curve arc c_s t and material point s at c_s t − s: the shape moves tailward
@@ -115,7 +133,8 @@ double BodyWave::curvature(double s_m, double t_s) const {
   // κ = y'' / (1 + y'²)^{3/2} along the headward direction: positive where the curve turns left.
   const double u = phase(s_m, t_s);
   const double c = slope_ * std::cos(u);
-  return -slope_ * k_ * std::sin(u) / std::pow(1.0 + c * c, 1.5);
+  const double stretch = 1.0 + c * c;
+  return -slope_ * k_ * std::sin(u) / (stretch * std::sqrt(stretch));
 }
 
 }  // namespace scincus::core

@@ -65,6 +65,7 @@ std::string read_units_attribute(hid_t object) {
   if (H5Tis_variable_str(type.get()) > 0) {
     Handle memory(H5Tcopy(H5T_C_S1));
     H5Tset_size(memory.get(), H5T_VARIABLE);
+    H5Tset_cset(memory.get(), H5Tget_cset(type.get()));  // HDF5 does not convert ASCII <-> UTF-8
     char* value = nullptr;
     if (H5Aread(attribute.get(), memory.get(), &value) < 0 || value == nullptr) return {};
     std::string text(value);
@@ -75,6 +76,7 @@ std::string read_units_attribute(hid_t object) {
   std::string text(size, '\0');
   Handle memory(H5Tcopy(H5T_C_S1));
   H5Tset_size(memory.get(), size);
+  H5Tset_cset(memory.get(), H5Tget_cset(type.get()));
   if (H5Aread(attribute.get(), memory.get(), text.data()) < 0) return {};
   text.resize(std::strlen(text.c_str()));
   return text;
@@ -292,6 +294,7 @@ std::vector<std::string> Hdf5File::read_strings(const std::string& path) const {
   if (H5Tis_variable_str(file_type.get()) > 0) {
     Handle memory(H5Tcopy(H5T_C_S1));
     H5Tset_size(memory.get(), H5T_VARIABLE);
+    H5Tset_cset(memory.get(), H5Tget_cset(file_type.get()));
     std::vector<char*> pointers(count, nullptr);
     if (count > 0 && H5Dread(dataset.get(), memory.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT,
                              pointers.data()) < 0) {
@@ -306,6 +309,7 @@ std::vector<std::string> Hdf5File::read_strings(const std::string& path) const {
     std::vector<char> buffer(count * size + 1, '\0');
     Handle memory(H5Tcopy(H5T_C_S1));
     H5Tset_size(memory.get(), size);
+    H5Tset_cset(memory.get(), H5Tget_cset(file_type.get()));
     if (count > 0 && H5Dread(dataset.get(), memory.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT,
                              buffer.data()) < 0) {
       fail(path, "cannot read strings");
@@ -408,6 +412,7 @@ std::optional<std::string> Hdf5File::read_string_attribute(const std::string& ob
   if (H5Tis_variable_str(type.get()) > 0) {
     Handle memory(H5Tcopy(H5T_C_S1));
     H5Tset_size(memory.get(), H5T_VARIABLE);
+    H5Tset_cset(memory.get(), H5Tget_cset(type.get()));  // HDF5 does not convert ASCII <-> UTF-8
     char* value = nullptr;
     if (H5Aread(attribute.get(), memory.get(), &value) < 0) fail(object_path, "bad attribute");
     std::string text = value ? value : "";
@@ -418,6 +423,7 @@ std::optional<std::string> Hdf5File::read_string_attribute(const std::string& ob
   std::string text(size, '\0');
   Handle memory(H5Tcopy(H5T_C_S1));
   H5Tset_size(memory.get(), size);
+  H5Tset_cset(memory.get(), H5Tget_cset(type.get()));
   if (H5Aread(attribute.get(), memory.get(), text.data()) < 0) fail(object_path, "bad attribute");
   text.resize(std::strlen(text.c_str()));
   return text;

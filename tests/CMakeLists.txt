@@ -5,7 +5,8 @@ target_compile_definitions(scincus_test_support INTERFACE
   SCINCUS_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 
 foreach(suite IN ITEMS core apps tracking emg rft_model dem neuromech report)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt
+     AND (suite STREQUAL "apps" OR TARGET scincus_${suite}))
     add_subdirectory(${suite})
   endif()
 endforeach()

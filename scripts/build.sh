@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Configures and builds scincus. Usage: scripts/build.sh [--sanitize] [--no-bench]
+#   default:    Release build in build/
+#   --sanitize: AddressSanitizer + UndefinedBehaviorSanitizer build in build-asan/ (no benchmarks)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+build_dir=build
+options=(-DCMAKE_BUILD_TYPE=Release -DSCINCUS_BUILD_TESTS=ON -DSCINCUS_BUILD_BENCH=ON)
+for argument in "$@"; do
+  case "$argument" in
+    --sanitize)
+      build_dir=build-asan
+      options=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DSCINCUS_SANITIZE=ON -DSCINCUS_BUILD_TESTS=ON
+               -DSCINCUS_BUILD_BENCH=OFF) ;;
+    --no-bench) options+=(-DSCINCUS_BUILD_BENCH=OFF) ;;
+    *) echo "build.sh: unknown option '$argument'" >&2; exit 2 ;;
+  esac
+done
+
+generator=()
+command -v ninja >/dev/null 2>&1 && generator=(-G Ninja)
+if [ ! -f "$build_dir/CMakeCache.txt" ]; then
+  cmake -S . -B "$build_dir" "${generator[@]}" "${options[@]}" >/dev/null
+else
+  cmake -S . -B "$build_dir" "${options[@]}" >/dev/null
+fi
+cmake --build "$build_dir" --parallel "$(nproc)"
