@@ -20,6 +20,8 @@ done
 
 generator=()
 command -v ninja >/dev/null 2>&1 && generator=(-G Ninja)
+# ccache makes the second configuration (and a rebuild after a small change) cheap.
+command -v ccache >/dev/null 2>&1 && options+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 if [ ! -f "$build_dir/CMakeCache.txt" ]; then
   cmake -S . -B "$build_dir" "${generator[@]}" "${options[@]}" >/dev/null
 else

@@ -4,11 +4,11 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake pkg-config ninja-build clang-format
+  build-essential cmake pkg-config ninja-build ccache clang-format
   libopencv-dev libeigen3-dev libfftw3-dev libceres-dev
   libhdf5-dev libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev libtomlplusplus-dev libspdlog-dev libfmt-dev
-  nlohmann-json3-dev gnuplot-nox
+  nlohmann-json3-dev gnuplot-nox lammps
 )
 
 missing=()
@@ -21,14 +21,14 @@ as_root=()
 [ "$(id -u)" -eq 0 ] || as_root=(sudo)
 export DEBIAN_FRONTEND=noninteractive
 log=$(mktemp)
-if ! "${as_root[@]}" apt-get update -qq >"$log" 2>&1; then
+if ! "${as_root[@]}" apt-get update -qq -o DPkg::Lock::Timeout=600 >"$log" 2>&1; then
   cat "$log" >&2; echo "setup: apt-get update failed" >&2; exit 1
 fi
-if ! "${as_root[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >"$log" 2>&1; then
+if ! "${as_root[@]}" apt-get install -y -qq -o DPkg::Lock::Timeout=600 --no-install-recommends "${missing[@]}" >"$log" 2>&1; then
   cat "$log" >&2
   # Name the package that failed, so the user knows what to fix.
   for p in "${missing[@]}"; do
-    "${as_root[@]}" apt-get install -y -qq --no-install-recommends "$p" >/dev/null 2>&1 ||
+    "${as_root[@]}" apt-get install -y -qq -o DPkg::Lock::Timeout=600 --no-install-recommends "$p" >/dev/null 2>&1 ||
       echo "setup: could not install Debian package '$p'" >&2
   done
   exit 1
