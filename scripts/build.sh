@@ -21,7 +21,11 @@ done
 generator=()
 command -v ninja >/dev/null 2>&1 && generator=(-G Ninja)
 # ccache makes the second configuration (and a rebuild after a small change) cheap.
-command -v ccache >/dev/null 2>&1 && options+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+# CCACHE_BASEDIR makes paths relative, so a fresh clone in another folder reuses the cache.
+if command -v ccache >/dev/null 2>&1; then
+  options+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  export CCACHE_BASEDIR="$PWD"
+fi
 if [ ! -f "$build_dir/CMakeCache.txt" ]; then
   cmake -S . -B "$build_dir" "${generator[@]}" "${options[@]}" >/dev/null
 else
