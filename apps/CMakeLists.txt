@@ -1,6 +1,8 @@
 # Every subcommand lives in apps/<name>_command.cpp and is picked up here.
 file(GLOB SCINCUS_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_command.cpp)
 add_executable(scincus main.cpp ${SCINCUS_COMMAND_SOURCES})
+# The analyze/batch orchestration (calls several engines, so it lives in apps/).
+target_sources(scincus PRIVATE analysis_pipeline.cpp pooled_report.cpp)
 target_include_directories(scincus PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(scincus PRIVATE scincus_core CLI11::CLI11 scincus_build_flags)
 foreach(module IN ITEMS tracking emg rft_model dem neuromech report)

@@ -26,6 +26,17 @@ int main(int argc, char** argv) {
   app.parse_complete_callback([&] { core::set_verbosity(verbosity); });
 
   apps::add_info_command(app);
+  apps::add_synth_xray_command(app);
+  apps::add_track_command(app);
+  apps::add_wave_command(app);
+  apps::add_synth_emg_command(app);
+  apps::add_emg_command(app);
+  apps::add_rft_command(app);
+  apps::add_dem_command(app);
+  apps::add_dem_lammps_command(app);  // adds export-lammps/import-lammps under dem
+  apps::add_synth_trial_command(app);
+  apps::add_analyze_command(app);
+  apps::add_batch_command(app);
 
   try {
     app.parse(argc, argv);

@@ -3,7 +3,7 @@ add_library(scincus_build_flags INTERFACE)
 target_compile_options(scincus_build_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                        -Wnon-virtual-dtor -Wconversion -Wno-sign-conversion)
 if(SCINCUS_SANITIZE)
-  target_compile_options(scincus_build_flags INTERFACE -fsanitize=address,undefined
+  target_compile_options(scincus_build_flags INTERFACE -O1 -g -fsanitize=address,undefined
                          -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(scincus_build_flags INTERFACE -fsanitize=address,undefined)
 endif()
@@ -18,14 +18,18 @@ function(scincus_add_module folder)
   target_link_libraries(${target} PUBLIC ${ARG_DEPENDS} PRIVATE scincus_build_flags)
 endfunction()
 
-# scincus_add_test(<name> SOURCES ... DEPENDS ...): a GoogleTest executable registered with CTest.
+# scincus_add_test(<name> [NO_EXECUTABLE] SOURCES ... DEPENDS ...): a GoogleTest executable
+# registered with CTest. Suites run the scincus executable unless marked NO_EXECUTABLE, which lets
+# a library suite build without every module (the sanitizer job builds core_tests alone).
 function(scincus_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
+  cmake_parse_arguments(ARG "NO_EXECUTABLE" "" "SOURCES;DEPENDS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPENDS} GTest::gtest_main GTest::gmock scincus_build_flags)
   target_compile_definitions(${name} PRIVATE
     SCINCUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SCINCUS_EXECUTABLE="$<TARGET_FILE:scincus>")
-  add_dependencies(${name} scincus)
+  if(NOT ARG_NO_EXECUTABLE)
+    add_dependencies(${name} scincus)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "SCINCUS_TEST=1")
 endfunction()

@@ -11,7 +11,7 @@ for argument in "$@"; do
   case "$argument" in
     --sanitize)
       build_dir=build-asan
-      options=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DSCINCUS_SANITIZE=ON -DSCINCUS_BUILD_TESTS=ON
+      options=(-DCMAKE_BUILD_TYPE=Debug -DSCINCUS_SANITIZE=ON -DSCINCUS_BUILD_TESTS=ON
                -DSCINCUS_BUILD_BENCH=OFF) ;;
     --no-bench) options+=(-DSCINCUS_BUILD_BENCH=OFF) ;;
     *) echo "build.sh: unknown option '$argument'" >&2; exit 2 ;;
@@ -31,4 +31,7 @@ if [ ! -f "$build_dir/CMakeCache.txt" ]; then
 else
   cmake -S . -B "$build_dir" "${options[@]}" >/dev/null
 fi
-cmake --build "$build_dir" --parallel "$(nproc)"
+# SCINCUS_TARGETS (space-separated) builds only those targets.
+targets=()
+[ -n "${SCINCUS_TARGETS:-}" ] && targets=(--target ${SCINCUS_TARGETS})
+cmake --build "$build_dir" --parallel "$(nproc)" "${targets[@]}"

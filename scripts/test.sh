@@ -1,13 +1,26 @@
 #!/usr/bin/env bash
 # The whole test suite from nothing: installs the Debian packages, builds, runs every test.
-# Usage: scripts/test.sh [--sanitize]   (--sanitize: the ASan + UBSan configuration in build-asan/)
+# Usage: scripts/test.sh [--sanitize | --sanitize-core]
+#   (none)           Release build in build/, every suite through CTest
+#   --sanitize       ASan + UBSan build in build-asan/, every suite through CTest
+#   --sanitize-core  ASan + UBSan build of the foundation's library suite only (what CI runs until
+#                    the engines' suites are verified clean under the sanitizers)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+mode=${1:-}
 scripts/setup.sh
-scripts/build.sh "$@"
-build_dir=build
-[ "${1:-}" = "--sanitize" ] && build_dir=build-asan
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
-ctest --test-dir "$build_dir" --output-on-failure --parallel "$(nproc)" --timeout 900
+case "$mode" in
+  "")
+    scripts/build.sh
+    ctest --test-dir build --output-on-failure --parallel "$(nproc)" --timeout 900 ;;
+  --sanitize)
+    scripts/build.sh --sanitize
+    ctest --test-dir build-asan --output-on-failure --parallel "$(nproc)" --timeout 1800 ;;
+  --sanitize-core)
+    SCINCUS_TARGETS=core_tests scripts/build.sh --sanitize
+    build-asan/tests/core/core_tests ;;
+  *) echo "test.sh: unknown option '$mode'" >&2; exit 2 ;;
+esac

@@ -1,0 +1,119 @@
+#pragma once
+// The steps of `scincus analyze` and `scincus batch`, in order, each calling one engine's library:
+// tracking (video → marker tracks → wave fit → curvature), emg (raw → bursts), neuromech (measured
+// phase lags, wave speeds), rft_model (torque → predicted lags), report (figures, tables, HTML).
+// A step whose inputs the trial does not hold is skipped and listed in `skipped` with the reason.
+// Only apps/ may call several engines, so the orchestration lives here; the science stays in the
+// modules.
+#include <filesystem>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "emg/bursts.hpp"
+#include "neuromech/phase_lags.hpp"
+#include "report/gnuplot.hpp"
+#include "rft_model/body.hpp"
+#include "rft_model/self_propulsion.hpp"
+#include "tracking/curvature.hpp"
+#include "tracking/video_tracking.hpp"
+#include "tracking/wave_fit.hpp"
+
+namespace scincus::apps {
+
+// [analysis]: what to run and what the trial may lack.
+struct AnalysisSettings {
+  bool rft = true;          // predict phase lags from RFT
+  bool dem = false;         // DEM predictions (not wired yet: listed as skipped when asked)
+  std::string medium_file;  // RFT medium TOML; empty: the shipped placeholder medium
+  double svl_m = std::numeric_limits<double>::quiet_NaN();          // overrides /meta@svl_m
+  double body_length_m = std::numeric_limits<double>::quiet_NaN();  // overrides /meta
+  double depth_m = std::numeric_limits<double>::quiet_NaN();        // overrides /meta@depth_m
+  int curvature_positions = 41;  // body positions (uniform over L) where κ is evaluated
+  bool sweep = true;             // η and speed versus A/λ (RFT) for the figure
+  int sweep_steps = 9;
+  double sweep_from = 0.05, sweep_to = 0.5;
+  int rft_curve_positions = 25;  // positions of the predicted-lag curve along the body
+
+  template <class V>
+  void visit(V& v) {
+    v("rft", rft, "predict phase lags from resistive force theory");
+    v("dem", dem, "predict phase lags from DEM (not available in analyze yet)");
+    v("medium_file", medium_file, "RFT medium TOML (empty: the placeholder medium)");
+    v("svl_m", svl_m, "snout-vent length, m (overrides the trial's /meta)");
+    v("body_length_m", body_length_m, "body length, m (overrides the trial's /meta)");
+    v("depth_m", depth_m, "burial depth, m (overrides the trial's /meta)");
+    v("curvature_positions", curvature_positions, "body positions where curvature is evaluated");
+    v("sweep", sweep, "run the RFT sweep of A/lambda for the eta and speed figure");
+    v("sweep_steps", sweep_steps, "A/lambda values in the sweep");
+    v("sweep_from", sweep_from, "first A/lambda of the sweep");
+    v("sweep_to", sweep_to, "last A/lambda of the sweep");
+    v("rft_curve_positions", rft_curve_positions, "positions of the predicted-lag curve");
+  }
+};
+
+// One [[electrodes]] entry: the channel (by name, or 1-based index as text) and where it sits.
+struct ElectrodeConfig {
+  std::string channel;
+  double s_svl = std::numeric_limits<double>::quiet_NaN();
+  std::string side;
+};
+
+struct AnalysisConfig {
+  std::string source;  // the file it was read from, for messages and the report
+  AnalysisSettings analysis;
+  std::vector<ElectrodeConfig> electrodes;
+  tracking::VideoTrackingOptions tracking;
+  tracking::WaveFitOptions wave_fit;
+  tracking::CurvatureOptions curvature;
+  emg::BurstOptions emg;
+  neuromech::PhaseLagOptions phase;
+  rft::Body body;
+  rft::PropulsionOptions rft;
+  report::RenderOptions figures;
+
+  nlohmann::json to_json() const;  // "settings used"
+};
+
+// Reads an analysis TOML file: sections [analysis], [[electrodes]], [tracking], [wave_fit],
+// [curvature], [emg], [phase], [body], [rft], [figures]. InputError naming file, key and line.
+AnalysisConfig load_analysis_config(const std::filesystem::path& path);
+
+struct StepTiming {
+  std::string step;
+  double seconds = 0.0;
+};
+
+struct AnalysisOutcome {
+  std::filesystem::path out_dir;
+  nlohmann::json summary;  // what --json prints
+  std::vector<std::string> skipped;
+  std::vector<StepTiming> timings;
+  // For pooling in batch.
+  std::string animal, trial;
+  core::PhaseLagTable table;
+  std::optional<double> f_hz, v_x_m_s, eta, lambda_m, depth_m, mean_normalized_intensity;
+};
+
+// Analyzes one trial file into out_dir (results.h5, index.html, figures/, tables/), written to a
+// staging folder beside it and renamed into place at the end: a failed run leaves no partial
+// output and keeps an earlier one. The input is opened read-only.
+AnalysisOutcome analyze_trial(const std::filesystem::path& trial, const AnalysisConfig& config,
+                              const std::filesystem::path& out_dir);
+
+// The pooled report of a batch (out_dir/index.html, figures/, tables/), atomically.
+void write_pooled_report(const std::vector<AnalysisOutcome>& trials,
+                         const std::vector<std::pair<std::string, std::string>>& failures,
+                         const AnalysisConfig& config, const std::filesystem::path& out_dir);
+
+// Replaces `destination` (a folder) by `staging` in one rename; an earlier destination is moved
+// aside first and removed after.
+void commit_directory(const std::filesystem::path& staging,
+                      const std::filesystem::path& destination);
+// A fresh staging folder beside destination.
+std::filesystem::path staging_directory(const std::filesystem::path& destination);
+
+}  // namespace scincus::apps

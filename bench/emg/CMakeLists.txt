@@ -1,0 +1,2 @@
+scincus_add_bench(bench_emg_accuracy SOURCES accuracy_bench.cpp DEPENDS scincus_emg)
+scincus_add_bench(bench_emg_pipeline SOURCES pipeline_bench.cpp DEPENDS scincus_emg)

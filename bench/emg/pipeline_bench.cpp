@@ -1,0 +1,69 @@
+// Throughput of the EMG pipeline (Google Benchmark), one thread: samples per second (channels ×
+// samples) and the real-time factor (record seconds × channels processed per CPU second /
+// channels).
+//   bench_emg_pipeline --benchmark_min_time=1
+#include <benchmark/benchmark.h>
+
+#include "emg/bursts.hpp"
+#include "emg/filters.hpp"
+#include "emg/synth.hpp"
+
+using namespace scincus;
+
+namespace {
+
+const core::EmgRecording& record() {
+  static const core::EmgRecording recording = [] {
+    emg::SynthOptions o;  // 8 channels, 10 kHz, 10 dB, 2 Hz bursts at 35 % duty
+    o.duration_s = 10.0;
+    return emg::render_emg(o, emg::rhythmic_bursts(o));
+  }();
+  return recording;
+}
+
+void report(benchmark::State& state, const core::EmgRecording& r) {
+  const double samples = double(r.samples.size());
+  state.SetItemsProcessed(std::int64_t(state.iterations()) * std::int64_t(samples));
+  // Real-time factor: seconds of the 8-channel record processed per second of run time.
+  state.counters["realtime_x"] = benchmark::Counter(double(r.sample_count()) / r.fs_hz,
+                                                    benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void BM_Pipeline(benchmark::State& state) {
+  const auto& r = record();
+  emg::BurstOptions options;
+  options.method = emg::Method(state.range(0));
+  for (auto _ : state) benchmark::DoNotOptimize(emg::analyze_emg(r, options));
+  state.SetLabel(std::string(emg::to_string(options.method)));
+  report(state, r);
+}
+BENCHMARK(BM_Pipeline)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+
+void BM_PipelineNoRefineNoSpectra(benchmark::State& state) {
+  const auto& r = record();
+  emg::BurstOptions options;
+  options.refine = false;
+  options.median_frequency = false;
+  for (auto _ : state) benchmark::DoNotOptimize(emg::analyze_emg(r, options));
+  report(state, r);
+}
+BENCHMARK(BM_PipelineNoRefineNoSpectra)->Unit(benchmark::kMillisecond);
+
+// The band-pass alone by order (what a steeper filter costs).
+void BM_BandpassFiltfilt(benchmark::State& state) {
+  const auto& r = record();
+  const auto sos =
+      emg::butterworth(emg::FilterKind::bandpass, int(state.range(0)), 20, 450, r.fs_hz);
+  std::vector<double> x(r.samples.row(0).data(), r.samples.row(0).data() + r.sample_count());
+  for (auto _ : state) {
+    auto y = x;
+    emg::sosfiltfilt(sos, y, emg::settling_samples(sos), emg::Padding::even);
+    benchmark::DoNotOptimize(y.data());
+  }
+  state.SetItemsProcessed(std::int64_t(state.iterations()) * r.sample_count());
+}
+BENCHMARK(BM_BandpassFiltfilt)->Arg(2)->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

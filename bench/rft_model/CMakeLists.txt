@@ -1,0 +1,5 @@
+# Timing (Google Benchmark) and the accuracy/comparison driver behind docs/rft_model.md.
+scincus_add_bench(bench_rft_model SOURCES rft_bench.cpp DEPENDS scincus_rft_model)
+add_executable(rft_accuracy rft_accuracy.cpp)
+target_include_directories(rft_accuracy PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(rft_accuracy PRIVATE scincus_rft_model scincus_build_flags)

@@ -1,0 +1,2 @@
+scincus_add_bench(bench_tracking_localization SOURCES localization_bench.cpp DEPENDS scincus_tracking)
+scincus_add_bench(bench_tracking_wave_fit SOURCES wave_fit_bench.cpp DEPENDS scincus_tracking)

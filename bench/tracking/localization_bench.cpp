@@ -1,0 +1,269 @@
+// Localization accuracy against the Cramér–Rao lower bound, detection + localization throughput,
+// and the accuracy-versus-time table per method and band-pass size (docs/tracking.md, tracking-A).
+//
+//   bench_tracking_localization [--quick]
+//
+// The bound is computed here for the renderer's own model (tracking/xray_renderer.hpp): a disc of
+// radius R blurred by σ and averaged over the pixel (marker_profile), depth c on a flat level L,
+// noise variance gain·μ + read² + 1/12 (8-bit rounding), unknowns (x0, y0, L, c). Fisher
+// information of a Gaussian with mean μ(θ) and variance v(θ):
+//   F_ab = Σ_i ∂_a μ ∂_b μ / v + ½ Σ_i ∂_a v ∂_b v / v².
+// The radial bound is sqrt([F⁻¹]_xx + [F⁻¹]_yy), averaged (in quadrature) over sub-pixel positions.
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <Eigen/Dense>
+#include <opencv2/core.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "tracking/marker_detection.hpp"
+#include "tracking/video_tracking.hpp"
+#include "tracking/xray_renderer.hpp"
+
+using namespace scincus::tracking;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+XraySynthOptions flat_options(double cnr, int size = 192) {
+  XraySynthOptions o;
+  o.width = o.height = size;
+  o.cnr = cnr;
+  o.texture_contrast = 0.0;
+  o.vignetting = 0.0;
+  o.body_contrast = 0.0;  // markers on a flat level: the CNR holds exactly at every marker
+  return o;
+}
+
+double crlb_radial(const XraySynthOptions& o, const XrayImager& imager, double fx, double fy) {
+  const double radius = 0.5 * o.marker_diameter_px, sigma = o.blur_sigma_px;
+  const double level = o.background_dn, depth = imager.marker_depth();
+  const double gain = imager.gain_dn_per_photon();
+  const double read2 = o.read_noise_dn * o.read_noise_dn + 1.0 / 12.0;
+  const int reach = int(std::ceil(radius + 5 * sigma + 2));
+  const double h = 1e-4;
+  Eigen::Matrix4d fisher = Eigen::Matrix4d::Zero();
+  for (int y = -reach; y <= reach; ++y) {
+    for (int x = -reach; x <= reach; ++x) {
+      const double dx = x - fx, dy = y - fy;
+      const double d = marker_profile(dx, dy, radius, sigma);
+      const double mu = level * (1 - depth * d);
+      // ∂μ/∂x0 = −L c ∂D/∂dx · (−1): central differences of the same profile function.
+      const double ddx =
+          (marker_profile(dx + h, dy, radius, sigma) - marker_profile(dx - h, dy, radius, sigma)) /
+          (2 * h);
+      const double ddy =
+          (marker_profile(dx, dy + h, radius, sigma) - marker_profile(dx, dy - h, radius, sigma)) /
+          (2 * h);
+      Eigen::Vector4d dmu(level * depth * ddx, level * depth * ddy, 1 - depth * d, -level * d);
+      const double v = gain * mu + read2;
+      const Eigen::Vector4d dv = gain * dmu;
+      fisher += dmu * dmu.transpose() / v + 0.5 * dv * dv.transpose() / (v * v);
+    }
+  }
+  const Eigen::Matrix4d inverse = fisher.inverse();
+  return std::sqrt(inverse(0, 0) + inverse(1, 1));
+}
+
+// Markers on a grid 40 px apart at random sub-pixel offsets.
+XrayScene grid_scene(int size, std::mt19937& rng) {
+  std::uniform_real_distribution<double> offset(-0.5, 0.5);
+  XrayScene scene;
+  for (int y = 24; y + 24 <= size; y += 40) {
+    for (int x = 24; x + 24 <= size; x += 40) {
+      scene.markers_px.emplace_back(x + offset(rng), y + offset(rng));
+    }
+  }
+  return scene;
+}
+
+struct Accuracy {
+  double rms = 0, found = 0, false_per_frame = 0, us_per_marker = 0, crlb = 0;
+};
+
+Accuracy measure(double cnr, DetectionOptions options, int frames) {
+  const XraySynthOptions o = flat_options(cnr);
+  const XrayImager imager(o);
+  const MarkerDetector detector(options);
+  std::mt19937 rng(17);
+  double sum2 = 0, crlb2 = 0, seconds = 0;
+  long matched = 0, total = 0, extra = 0, localized = 0;
+  for (int k = 0; k < frames; ++k) {
+    const XrayScene scene = grid_scene(o.width, rng);
+    const cv::Mat frame = imager.render(scene, k);
+    const PreparedFrame prepared = detector.prepare(frame);
+    const auto detections = detector.detect(prepared);
+    // Localization cost alone: from the rounded true centre, as the detector starts from a peak.
+    const auto start = Clock::now();
+    for (const auto& t : scene.markers_px) {
+      volatile double sink = detector.localize(prepared, std::round(t.x()), std::round(t.y())).x_px;
+      (void)sink;
+    }
+    seconds += seconds_since(start);
+    localized += long(scene.markers_px.size());
+    int hits = 0;
+    for (const auto& t : scene.markers_px) {
+      ++total;
+      crlb2 +=
+          std::pow(crlb_radial(o, imager, t.x() - std::round(t.x()), t.y() - std::round(t.y())), 2);
+      double best = 1e9;
+      for (const auto& d : detections)
+        best = std::min(best, std::hypot(d.x_px - t.x(), d.y_px - t.y()));
+      if (best < 0.5 * o.marker_diameter_px) {
+        sum2 += best * best;
+        ++matched;
+        ++hits;
+      }
+    }
+    extra += long(detections.size()) - hits;
+  }
+  Accuracy a;
+  a.rms = std::sqrt(sum2 / std::max(1L, matched));
+  a.crlb = std::sqrt(crlb2 / double(total));
+  a.found = double(matched) / double(total);
+  a.false_per_frame = double(extra) / frames;
+  a.us_per_marker = 1e6 * seconds / double(localized);
+  return a;
+}
+
+void throughput(int frames) {
+  XraySynthOptions o;  // the reference trial: 512 × 512, 10 markers, CNR 5
+  o.frames = 100;
+  const XraySynthesis plan = plan_xray(o);
+  const XrayImager imager(o);
+  std::vector<cv::Mat> images;
+  for (int k = 0; k < o.frames; ++k)
+    images.push_back(imager.render(plan.scenes[std::size_t(k)], k));
+  fmt::print("\n### Detection + localization throughput (512×512 8-bit, 10 markers, one core)\n\n");
+  fmt::print(
+      "| method | frames/s | ms/frame | prepare ms | detect+localize ms "
+      "|\n|---|---|---|---|---|\n");
+  for (LocalizationMethod method : {LocalizationMethod::centroid, LocalizationMethod::gaussian}) {
+    DetectionOptions options;
+    options.method = method;
+    const MarkerDetector detector(options);
+    double prepare_s = 0, detect_s = 0;
+    std::size_t found = 0;
+    for (int k = 0; k < frames; ++k) {
+      const cv::Mat& image = images[std::size_t(k % o.frames)];
+      auto t0 = Clock::now();
+      const PreparedFrame prepared = detector.prepare(image);
+      auto t1 = Clock::now();
+      found += detector.detect(prepared, 56).size();
+      auto t2 = Clock::now();
+      prepare_s += std::chrono::duration<double>(t1 - t0).count();
+      detect_s += std::chrono::duration<double>(t2 - t1).count();
+    }
+    const double per = (prepare_s + detect_s) / frames;
+    fmt::print("| {} | {:.0f} | {:.3f} | {:.3f} | {:.3f} |\n", to_string(method), 1.0 / per,
+               1e3 * per, 1e3 * prepare_s / frames, 1e3 * detect_s / frames);
+    (void)found;
+  }
+}
+
+void reference_trial() {
+  XraySynthOptions o;  // 500 frames, 512 × 512, 10 markers, CNR 5, 250 fps (2 s)
+  auto start = Clock::now();
+  const XraySynthesis plan = plan_xray(o);
+  const XrayImager imager(o);
+  std::vector<cv::Mat> images;
+  for (int k = 0; k < o.frames; ++k)
+    images.push_back(imager.render(plan.scenes[std::size_t(k)], k));
+  const double render_s = seconds_since(start);
+  fmt::print(
+      "\n### Reference trial (500 frames, 512×512, 10 markers, CNR 5): identity and accuracy\n\n");
+  fmt::print("render (no encoding): {:.2f} s\n\n", render_s);
+  fmt::print(
+      "| method | detected | identity swaps (frames) | breaks | RMS px | track s "
+      "|\n|---|---|---|---|---|---|\n");
+  for (LocalizationMethod method : {LocalizationMethod::centroid, LocalizationMethod::gaussian}) {
+    // Feed the in-memory frames through a folder-free path: write nothing, reuse track_video via
+    // a tiny reader substitute is not possible, so link here with the same classes.
+    VideoTrackingOptions options;
+    options.markers = o.markers;
+    options.detection.method = method;
+    // track_video needs a VideoReader; write the frames to a lossless AVI in the temp folder.
+    static std::string path;
+    if (path.empty()) {
+      path = (std::filesystem::temp_directory_path() / "scincus-bench-reference.avi").string();
+      cv::VideoWriter writer(path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('F', 'F', 'V', '1'),
+                             o.fps, cv::Size(o.width, o.height), false);
+      for (const auto& image : images) writer.write(image);
+    }
+    VideoReader reader(path);
+    auto t0 = Clock::now();
+    const VideoTrackingResult result = track_video(reader, options);
+    const double track_s = seconds_since(t0);
+    int swaps = 0;
+    double sum2 = 0;
+    long count = 0;
+    for (int k = 0; k < o.frames; ++k) {
+      bool swapped = false;
+      for (int j = 0; j < o.markers; ++j) {
+        const double x = result.tracks.x_px(k, j), y = result.tracks.y_px(k, j);
+        if (!std::isfinite(x)) continue;
+        int nearest = 0;
+        double best = 1e18;
+        for (int i = 0; i < o.markers; ++i) {
+          const double d = std::hypot(x - plan.truth_x_px(k, i), y - plan.truth_y_px(k, i));
+          if (d < best) best = d, nearest = i;
+        }
+        if (nearest != j) swapped = true;
+        const double d = std::hypot(x - plan.truth_x_px(k, j), y - plan.truth_y_px(k, j));
+        sum2 += d * d;
+        ++count;
+      }
+      swaps += swapped;
+    }
+    fmt::print("| {} | {:.4f} | {} | {} | {:.3f} | {:.2f} |\n", to_string(method),
+               result.detected_fraction, swaps, result.identity_breaks,
+               std::sqrt(sum2 / std::max(1L, count)), track_s);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
+  cv::setNumThreads(1);
+  const int frames = quick ? 6 : 60;  // 16 markers per 192² frame
+  fmt::print("## tracking-A: localization accuracy vs the Cramér–Rao bound\n\n");
+  fmt::print(
+      "Disc 6 px, blur σ 0.8 px, flat level 160 DN, Poisson (500 photons/px) + read noise 4 DN, "
+      "8-bit; {} markers per CNR at random sub-pixel positions.\n\n",
+      frames * 16);
+  fmt::print(
+      "| CNR | method | band-pass σ px | window σ px | RMS px | CRLB px | RMS/CRLB | found | "
+      "false/frame | µs/marker |\n");
+  fmt::print("|---|---|---|---|---|---|---|---|---|---|\n");
+  for (double cnr : {5.0, 2.0}) {
+    for (LocalizationMethod method : {LocalizationMethod::centroid, LocalizationMethod::gaussian}) {
+      for (double bandpass : {0.0, 1.0, 1.4, 2.2, 3.0}) {
+        DetectionOptions options;
+        options.method = method;
+        options.bandpass_sigma_px = bandpass;
+        const Accuracy a = measure(cnr, options, frames);
+        fmt::print(
+            "| {} | {} | {} | {:.2f} | {:.3f} | {:.3f} | {:.2f} | {:.3f} | {:.2f} | {:.2f} |\n",
+            cnr, to_string(method),
+            bandpass > 0 ? fmt::format("{:.1f}", bandpass)
+                         : fmt::format("{:.2f} (default)", options.effective_bandpass_sigma()),
+            options.effective_window_sigma(), a.rms, a.crlb, a.rms / a.crlb, a.found,
+            a.false_per_frame, a.us_per_marker);
+      }
+    }
+  }
+  throughput(quick ? 50 : 1000);
+  if (!quick) reference_trial();
+  return 0;
+}

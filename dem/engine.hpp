@@ -1,0 +1,180 @@
+#pragma once
+// The DEM engine: structure-of-arrays grains, cell list + Verlet list with a skin, velocity-Verlet
+// translation and rotation, and the effects a scene declares, assembled once into the fixed phases
+// of dem/step.hpp.
+//
+// Determinism: every parallel loop writes only its own elements (per pair into the pair array, then
+// per grain summing its pairs in a fixed order), and every reduction that feeds back into the
+// dynamics is either a max or done serially, so results are bit-for-bit the same for any number of
+// OpenMP threads. The cost is the pair array (6 doubles per listed pair) and a second pass over it.
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "dem/contact.hpp"
+#include "dem/scene.hpp"
+#include "dem/step.hpp"
+
+namespace scincus::dem {
+
+struct Particles {
+  std::vector<double> x, y, z, vx, vy, vz, wx, wy, wz, fx, fy, fz, tx, ty, tz;
+  std::vector<double> radius, mass, inv_mass, inv_inertia;
+  std::vector<int> species;
+  std::vector<std::int64_t> id;  // stable identity (the order grains were created in)
+
+  std::size_t size() const { return x.size(); }
+  // Adds a grain at rest; inertia is that of a solid sphere, 2/5 m r².
+  void add(double px, double py, double pz, double r, int species_index, double density);
+  // Reorders every array: element i of the result is element new_to_old[i] of the input.
+  void permute(const std::vector<int>& new_to_old);
+  std::size_t bytes_per_particle() const;
+};
+
+class Engine;
+
+// An effect: one job (a force term, a motion, a recorder) in one phase.
+class Effect {
+ public:
+  virtual ~Effect() = default;
+  virtual std::string_view name() const = 0;
+  virtual Phase phase() const = 0;
+  virtual void apply(Engine& engine) = 0;
+  // Grains were reordered (new_to_old as in Particles::permute); per-grain state must follow.
+  virtual void on_reorder(const std::vector<int>& /*new_to_old*/) {}
+  virtual std::size_t bytes() const { return 0; }
+};
+
+// A plane wall: points p with dot(p − point, normal) ≥ 0 are inside.
+struct Wall {
+  std::string name;
+  Vec3 point;
+  Vec3 normal;  // unit, pointing into the box
+};
+
+struct EngineOptions {
+  double dt_s = 0.0;      // required
+  double skin_m = 0.0;    // required
+  int threads = 0;        // 0: OpenMP default
+  int reorder_every = 1;  // reorder by cell every n-th neighbour build (0: never)
+};
+
+class Engine {
+ public:
+  // Builds the engine for a scene: pair coefficient table, kernel variant, walls, gravity and the
+  // kernel-level effects (rotation, friction law, history) from the effect registry. Intruders and
+  // recorders are added by the caller through add_effect (the registry's factories).
+  Engine(const Scene& scene, Particles particles, const EngineOptions& options);
+  ~Engine();
+  Engine(const Engine&) = delete;
+  Engine& operator=(const Engine&) = delete;
+
+  void step();
+  void run(std::int64_t steps);
+  void add_effect(std::unique_ptr<Effect> effect);
+
+  // The names of the assembled effects in phase order (kernel-level effects first).
+  std::vector<std::string> effects() const;
+  template <class F>
+  void for_each_effect(F&& f) {
+    for (auto& e : effects_) f(*e);
+  }
+  template <class T>
+  T* find_effect() {
+    for (auto& e : effects_) {
+      if (auto* p = dynamic_cast<T*>(e.get())) return p;
+    }
+    return nullptr;
+  }
+
+  Particles& particles() { return p_; }
+  const Particles& particles() const { return p_; }
+  const Scene& scene() const { return scene_; }
+  const std::vector<Wall>& walls() const { return walls_; }
+  double dt() const { return options_.dt_s; }
+  double time() const { return time_s_; }
+  std::int64_t steps() const { return steps_; }
+  std::int64_t neighbour_builds() const { return builds_; }
+  std::size_t listed_pairs() const { return pair_j_.size(); }
+  bool rotation() const { return scene_.contact.rotation; }
+  const PairCoefficients& coefficients(int si, int sj) const {
+    return pair_table_[std::size_t(si) * species_count_ + std::size_t(sj)];
+  }
+  const PairCoefficients& wall_coefficients(int si) const { return wall_table_[si]; }
+
+  // Diagnostics, computed serially from the current state (deterministic).
+  double kinetic_energy() const;           // translation + rotation, J
+  double elastic_energy() const;           // Σ 2/5 k δ^{5/2} (Hertz) or 1/2 k δ² (linear)
+  double gravitational_energy() const;     // −Σ m g·x (0 without gravity)
+  double max_overlap_over_radius() const;  // over grain pairs and walls
+  int contacts() const;                    // grain pairs in contact
+  Vec3 wall_normal_force(int wall) const;  // elastic + damping normal force of one wall
+  std::size_t memory_bytes() const;
+
+  // Forces the next step to rebuild (after positions were edited from outside).
+  void invalidate_neighbours() { force_rebuild_ = true; }
+  // Sets forces (and torques) for the current positions and velocities (also done at start).
+  void compute_forces();
+
+  // Internals shared with the kernel variants (dem/engine.cpp).
+  struct PairArrays;
+  class PairKernel;
+  PairArrays& pairs() { return *pairs_; }
+  const std::vector<int>& row_start() const { return row_start_; }
+  const std::vector<int>& pair_j() const { return pair_j_; }
+  const int* col_start_data() const { return col_start_.data(); }
+  const int* col_pairs_data() const { return col_pairs_.data(); }
+
+ private:
+  void build_neighbours();
+  void run_phase(Phase phase);
+  void kick_drift();
+  void kick();
+  void check_safety();
+
+  Scene scene_;
+  Particles p_;
+  EngineOptions options_;
+  std::size_t species_count_ = 0;
+  std::vector<PairCoefficients> pair_table_;
+  std::vector<PairCoefficients> wall_table_;
+  std::vector<Wall> walls_;
+  std::vector<std::string> kernel_effects_;
+  std::vector<std::unique_ptr<Effect>> effects_;
+  std::vector<std::vector<Effect*>> phase_effects_;
+
+  // Neighbour lists: half list in CSR form (row i holds j > i), and its transpose (pair indices
+  // where the grain is the second member).
+  std::vector<int> row_start_, pair_j_, col_start_, col_pairs_;
+  std::vector<double> x0_, y0_, z0_;
+  std::vector<int> cell_of_, cell_start_, cell_order_;
+  double cell_size_ = 0.0;
+  int cells_[3] = {1, 1, 1};
+  double max_displacement2_ = 0.0;
+  bool force_rebuild_ = true;
+  std::int64_t builds_ = 0;
+  std::unique_ptr<PairArrays> pairs_;
+
+  std::unique_ptr<PairKernel> kernel_;
+  int threads_ = 1;
+  bool forces_valid_ = false;
+
+  double time_s_ = 0.0;
+  std::int64_t steps_ = 0;
+  double ke_reference_ = 0.0;
+
+ public:
+  int threads() const { return threads_; }
+  double bed_surface_z = 0.0;  // set by the run before the intruders are assembled
+};
+
+// Thrown when a run produces NaN or its kinetic energy blows up; the caller writes a checkpoint.
+class BlowUp : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace scincus::dem

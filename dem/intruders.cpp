@@ -1,0 +1,611 @@
+#include "dem/intruders.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "core/body_wave.hpp"
+#include "core/error.hpp"
+#include "core/units.hpp"
+#include "dem/contact_law.hpp"
+#include "dem/effect_registry.hpp"
+
+namespace scincus::dem {
+
+bool sphere_box_contact(const BodyBox& box, Vec3 centre, double radius, Vec3& point, Vec3& normal,
+                        double& overlap) {
+  const Vec3 d = centre - box.centre;
+  const double local[3] = {dot(d, box.axis[0]), dot(d, box.axis[1]), dot(d, box.axis[2])};
+  const double half[3] = {box.half.x, box.half.y, box.half.z};
+  double q[3];
+  bool inside = true;
+  for (int a = 0; a < 3; ++a) {
+    q[a] = std::clamp(local[a], -half[a], half[a]);
+    if (q[a] != local[a]) inside = false;
+  }
+  if (inside) {
+    // Centre inside the box (only under deep penetration): push out through the nearest face.
+    int best = 0;
+    double depth = half[0] - std::abs(local[0]);
+    for (int a = 1; a < 3; ++a) {
+      const double da = half[a] - std::abs(local[a]);
+      if (da < depth) depth = da, best = a;
+    }
+    const double s = local[best] >= 0.0 ? 1.0 : -1.0;
+    q[best] = s * half[best];
+    normal = s * box.axis[best];
+    overlap = radius + depth;
+  } else {
+    const Vec3 diff{local[0] - q[0], local[1] - q[1], local[2] - q[2]};
+    const double dist2 = dot(diff, diff);
+    if (dist2 >= radius * radius) return false;
+    const double dist = std::sqrt(dist2);
+    const Vec3 n_local = (1.0 / dist) * diff;
+    normal = n_local.x * box.axis[0] + n_local.y * box.axis[1] + n_local.z * box.axis[2];
+    overlap = radius - dist;
+  }
+  point = box.centre + q[0] * box.axis[0] + q[1] * box.axis[1] + q[2] * box.axis[2];
+  return true;
+}
+
+double bed_surface_z(const Particles& grains) {
+  if (grains.size() == 0) return 0.0;
+  double d_max = 0.0;
+  for (double r : grains.radius) d_max = std::max(d_max, 2.0 * r);
+  const double column = 2.0 * d_max;
+  std::map<std::pair<long, long>, double> top;
+  for (std::size_t i = 0; i < grains.size(); ++i) {
+    const std::pair<long, long> key{long(std::floor(grains.x[i] / column)),
+                                    long(std::floor(grains.y[i] / column))};
+    const double h = grains.z[i] + grains.radius[i];
+    auto [it, fresh] = top.emplace(key, h);
+    if (!fresh) it->second = std::max(it->second, h);
+  }
+  double sum = 0.0;
+  for (const auto& [key, h] : top) sum += h;
+  return sum / double(top.size());
+}
+
+namespace {
+
+BodyBox horizontal_box(Vec3 centre, double angle, double length, double width, double height) {
+  BodyBox b;
+  b.centre = centre;
+  b.axis[0] = {std::cos(angle), std::sin(angle), 0.0};
+  b.axis[1] = {-std::sin(angle), std::cos(angle), 0.0};
+  b.axis[2] = {0.0, 0.0, 1.0};
+  b.half = {0.5 * length, 0.5 * width, 0.5 * height};
+  return b;
+}
+
+double bounding_radius(const BodyBox& b) {
+  return norm(b.half);
+}
+
+// The rod's geometry at t = 0 and its checks.
+BodyBox rod_box(const Scene& scene, const IntruderSettings& rod, double surface_z) {
+  const auto& box = scene.container.size_m;
+  const double x0 = rod.start_x_m > 0.0 ? rod.start_x_m : 0.25 * box[0];
+  const double y0 = rod.y_m > 0.0 ? rod.y_m : 0.5 * box[1];
+  const double z0 = surface_z - rod.depth_m;
+  const BodyBox b = horizontal_box({x0, y0, z0}, core::deg_to_rad(rod.psi_deg), rod.size_m[0],
+                                   rod.size_m[1], rod.size_m[2]);
+  // Extent of the rod in x and y (its footprint), over the whole drag.
+  const double ex = std::abs(b.axis[0].x) * b.half.x + std::abs(b.axis[1].x) * b.half.y;
+  const double ey = std::abs(b.axis[0].y) * b.half.x + std::abs(b.axis[1].y) * b.half.y;
+  const double travel = rod.speed_m_s * scene.run.duration_s;
+  const double x_lo = std::min(x0, x0 + travel) - ex, x_hi = std::max(x0, x0 + travel) + ex;
+  const std::string file = scene.file.string();
+  const std::string p = "intruder." + rod.name + ".";
+  if (z0 - b.half.z < 0.0) {
+    throw core::InputError(file, p + "depth_m", core::format_value(rod.depth_m),
+                           "the rod must stay inside the box: its bottom would be below the floor "
+                           "(bed surface at " +
+                               core::format_value(surface_z) + " m)");
+  }
+  if (x_lo < 0.0 || x_hi > box[0]) {
+    throw core::InputError(file, p + "start_x_m", core::format_value(x0),
+                           "the rod must stay inside the box: over the drag it spans x from " +
+                               core::format_value(x_lo) + " to " + core::format_value(x_hi) +
+                               " m, the box " + core::format_value(box[0]) + " m");
+  }
+  if (y0 - ey < 0.0 || y0 + ey > box[1]) {
+    throw core::InputError(file, p + "y_m", core::format_value(y0),
+                           "the rod must stay inside the box (y extent " +
+                               core::format_value(2 * ey) + " m, box " +
+                               core::format_value(box[1]) + " m)");
+  }
+  return b;
+}
+
+// Grain–box contacts of a set of boxes; the grain forces are added, the body forces and torques
+// (about each box centre) returned. Serial over grains, so the body sums have a fixed order.
+template <class Normal, class Tangential, bool kRotation>
+void body_contacts(Engine& e, const std::vector<BodyBox>& boxes, std::vector<Vec3>& force,
+                   std::vector<Vec3>& torque) {
+  Particles& p = e.particles();
+  force.assign(boxes.size(), Vec3{});
+  torque.assign(boxes.size(), Vec3{});
+  std::vector<double> reach(boxes.size());
+  double r_max = 0.0;
+  for (double r : p.radius) r_max = std::max(r_max, r);
+  for (std::size_t b = 0; b < boxes.size(); ++b) reach[b] = bounding_radius(boxes[b]) + r_max;
+  const double mu = e.scene().contact.body_mu;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec3 c{p.x[i], p.y[i], p.z[i]};
+    for (std::size_t b = 0; b < boxes.size(); ++b) {
+      const Vec3 d = c - boxes[b].centre;
+      if (dot(d, d) > reach[b] * reach[b]) continue;
+      Vec3 point, normal;
+      double overlap = 0.0;
+      if (!sphere_box_contact(boxes[b], c, p.radius[i], point, normal, overlap)) continue;
+      const Vec3 n_ij = (-1.0) * normal;  // from the grain towards the body
+      const double r = p.radius[i];
+      const Vec3 arm = point - boxes[b].centre;
+      Vec3 v_rel = boxes[b].velocity + cross(boxes[b].angular_velocity, arm) -
+                   Vec3{p.vx[i], p.vy[i], p.vz[i]};
+      if constexpr (kRotation) {
+        v_rel = v_rel - cross(Vec3{r * p.wx[i], r * p.wy[i], r * p.wz[i]}, n_ij);
+      }
+      const PairCoefficients& g = e.wall_coefficients(p.species[i]);
+      const PairCoefficients coefficients{g.k, g.g_n, mu};
+      Vec3 f, t;
+      contact_force<Normal, Tangential, kRotation>(n_ij, overlap, v_rel, coefficients,
+                                                   p.inv_mass[i], e.dt(), 0.0, nullptr, f, t);
+      p.fx[i] += f.x;
+      p.fy[i] += f.y;
+      p.fz[i] += f.z;
+      if constexpr (kRotation && !std::is_same_v<Tangential, NoFriction>) {
+        p.tx[i] += r * t.x;
+        p.ty[i] += r * t.y;
+        p.tz[i] += r * t.z;
+      }
+      force[b] = force[b] - f;
+      torque[b] = torque[b] - cross(arm, f);
+    }
+  }
+}
+
+using BodyContactFn = void (*)(Engine&, const std::vector<BodyBox>&, std::vector<Vec3>&,
+                               std::vector<Vec3>&);
+
+// Body contacts use Coulomb where the grains use the Cundall spring.
+BodyContactFn choose_body_contacts(const Scene& scene) {
+  BodyContactFn fn = nullptr;
+  const TangentialModel t = scene.contact.tangential == TangentialModel::cundall
+                                ? TangentialModel::coulomb
+                                : scene.contact.tangential;
+  dispatch_contact_model(scene.contact.normal, t, scene.contact.rotation,
+                         [&]<class N, class T, bool R>() {
+                           if constexpr (!std::is_same_v<T, CundallHistory>) {
+                             fn = &body_contacts<N, T, R>;
+                           }
+                         });
+  return fn;
+}
+
+}  // namespace
+
+Vec3 RodRecord::mean_force(double from_s) const {
+  Vec3 sum;
+  int count = 0;
+  for (std::size_t i = 0; i < times_s.size(); ++i) {
+    if (times_s[i] < from_s) continue;
+    sum = sum + forces_n[i];
+    ++count;
+  }
+  return count ? (1.0 / count) * sum : Vec3{};
+}
+
+// ---------------------------------------------------------------------------------------------
+// Rod
+
+class RodDrag final : public Effect {
+ public:
+  RodDrag(const Scene& scene, const IntruderSettings& rod, double surface_z)
+      : box0_(rod_box(scene, rod, surface_z)),
+        speed_(rod.speed_m_s),
+        interval_(scene.recorders.interval_s),
+        contacts_(choose_body_contacts(scene)),
+        name_("RodDrag:" + rod.name) {
+    record_.name = rod.name;
+    record_.psi_deg = rod.psi_deg;
+    record_.area_m2 = rod.size_m[0] * rod.size_m[2];
+    record_.axis = box0_.axis[0];
+    box0_.velocity = {speed_, 0.0, 0.0};
+  }
+  std::string_view name() const override { return name_; }
+  Phase phase() const override { return Phase::intruder_forces; }
+  void apply(Engine& e) override {
+    std::vector<BodyBox> boxes{box0_};
+    boxes[0].centre.x += speed_ * e.time();
+    contacts_(e, boxes, force_, torque_);
+    // Each sample is the mean force over its interval (every step counts: grain impacts on the
+    // rod are impulsive, and point samples of them alias).
+    sum_ = sum_ + force_[0];
+    ++count_;
+    if (e.time() + 0.5 * e.dt() >= next_sample_) {
+      record_.times_s.push_back(e.time());
+      record_.forces_n.push_back((1.0 / count_) * sum_);
+      sum_ = Vec3{};
+      count_ = 0;
+      next_sample_ += interval_;
+    }
+  }
+  const RodRecord& record() const { return record_; }
+
+ private:
+  BodyBox box0_;
+  double speed_, interval_;
+  BodyContactFn contacts_;
+  std::string name_;
+  RodRecord record_;
+  std::vector<Vec3> force_, torque_;
+  double next_sample_ = 0.0;
+  Vec3 sum_;
+  int count_ = 0;
+};
+
+const RodRecord& rod_record(const Effect& rod_effect) {
+  return static_cast<const RodDrag&>(rod_effect).record();
+}
+
+std::vector<std::unique_ptr<Effect>> make_rods(const Scene& scene, Engine& engine) {
+  std::vector<std::unique_ptr<Effect>> out;
+  for (const auto& rod : scene.intruders) {
+    out.push_back(std::make_unique<RodDrag>(scene, rod, engine.bed_surface_z));
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Swimmer
+
+namespace {
+
+// The body's shape in its own frame (head towards +x, centre of mass at the origin): segment
+// centres and angles, from the wave (REFERENCE.md §4).
+struct Shape {
+  std::vector<Vec3> centre;  // z = 0
+  std::vector<double> angle;
+  std::vector<Vec3> joint;  // joint k between segments k and k+1
+};
+
+class SwimmerModel {
+ public:
+  SwimmerModel(const SwimmerSettings& s)
+      : s_(s), wave_(s.length_m, std::max(s.a_over_lambda, 1e-12), s.xi, s.f_hz) {
+    const int n = s.segments;
+    seg_length_ = s.length_m / n;
+    double total = 0.0;
+    for (int k = 0; k < n; ++k) {
+      const double frac = (k + 0.5) / n;
+      width_.push_back(s.width_m * (1.0 - frac * (1.0 - s.tail_width_ratio)));
+      total += width_.back();
+    }
+    for (int k = 0; k < n; ++k) {
+      mass_.push_back(s.mass_kg * width_[k] / total);
+      inertia_.push_back(mass_[k] * (seg_length_ * seg_length_ + width_[k] * width_[k]) / 12.0);
+    }
+    lambda_ = s.wave == WaveForm::sandfish ? wave_.lambda_m() : s.length_m / s.xi;
+    beta0_ = s.beta0_rad > 0.0 ? s.beta0_rad
+                               : 2.0 * std::atan(core::kTwoPi * s.a_over_lambda) *
+                                     std::sin(core::kPi * s.xi / n) / s.xi;
+  }
+  int segments() const { return s_.segments; }
+  double segment_length() const { return seg_length_; }
+  double width(int k) const { return width_[k]; }
+  double mass(int k) const { return mass_[k]; }
+  double inertia(int k) const { return inertia_[k]; }
+  double wave_speed() const { return lambda_ * s_.f_hz; }
+  double lambda() const { return lambda_; }
+
+  Shape shape(double t) const {
+    const int n = s_.segments;
+    std::vector<double> phi(n);
+    const double ramp = s_.ramp_cycles > 0.0 ? std::min(1.0, t * s_.f_hz / s_.ramp_cycles) : 1.0;
+    if (s_.wave == WaveForm::sandfish && s_.a_over_lambda > 0.0) {
+      // Segment directions along the chords between joint points of the inextensible wave.
+      for (int k = 0; k < n; ++k) {
+        const auto a = wave_.midline(k * seg_length_, t);
+        const auto b = wave_.midline((k + 1) * seg_length_, t);
+        phi[k] = std::atan2(a.y() - b.y(), a.x() - b.x());
+      }
+    } else if (s_.wave == WaveForm::robot) {
+      // β_i = β0 ξ sin(2π ξ i / N − 2π f t), joint i between segments i−1 and i.
+      phi[0] = 0.0;
+      for (int i = 1; i < n; ++i) {
+        phi[i] =
+            phi[i - 1] +
+            beta0_ * s_.xi * std::sin(core::kTwoPi * s_.xi * i / n - core::kTwoPi * s_.f_hz * t);
+      }
+    }
+    double mean = 0.0;
+    for (double a : phi) mean += a;
+    mean /= n;
+    Shape out;
+    Vec3 q{0, 0, 0};
+    std::vector<Vec3> ends{q};
+    for (int k = 0; k < n; ++k) {
+      const double a = ramp * (phi[k] - mean);
+      out.angle.push_back(a);
+      q = q - seg_length_ * Vec3{std::cos(a), std::sin(a), 0.0};
+      ends.push_back(q);
+    }
+    Vec3 com;
+    double m_total = 0.0;
+    for (int k = 0; k < n; ++k) {
+      out.centre.push_back(0.5 * (ends[k] + ends[k + 1]));
+      com = com + mass_[k] * out.centre.back();
+      m_total += mass_[k];
+    }
+    com = (1.0 / m_total) * com;
+    for (auto& c : out.centre) c = c - com;
+    for (int k = 1; k < n; ++k) out.joint.push_back(ends[k] - com);
+    return out;
+  }
+
+ private:
+  SwimmerSettings s_;
+  core::BodyWave wave_;
+  double seg_length_ = 0.0, lambda_ = 0.0, beta0_ = 0.0;
+  std::vector<double> width_, mass_, inertia_;
+};
+
+Vec3 rotate_z(Vec3 v, double a) {
+  return {std::cos(a) * v.x - std::sin(a) * v.y, std::sin(a) * v.x + std::cos(a) * v.y, v.z};
+}
+
+}  // namespace
+
+namespace {
+// State shared by the swimmer's two effects (contacts in intruder_forces, Newton–Euler in
+// intruder_dynamics).
+struct SwimmerState {
+  SwimmerModel model;
+  BodyContactFn contacts;
+  double z = 0.0;
+  Vec3 com;              // lab position of the centre of mass (z fixed)
+  Vec3 velocity;         // of the centre of mass
+  double heading = 0.0;  // body frame angle
+  double heading_rate = 0.0;
+  double angular_momentum = 0.0;  // about the centre of mass, z
+  double total_mass = 0.0;
+  std::vector<BodyBox> boxes;
+  std::vector<Vec3> force, torque;  // grain forces and torques (about segment centres)
+  std::vector<Vec3> last_velocity;  // segment centre velocities of the previous step
+  std::vector<double> last_omega;
+  bool have_last = false;
+  double interval = 1e-3, next_sample = 0.0;
+  bool record_torques = true;
+  SwimmerRecord record;
+
+  SwimmerState(const Scene& scene, const SwimmerSettings& s, double surface_z)
+      : model(s), contacts(choose_body_contacts(scene)) {
+    z = surface_z - s.depth_m;
+    const auto& box = scene.container.size_m;
+    com = {s.start_x_m > 0.0 ? s.start_x_m : 0.5 * box[0], 0.5 * box[1], z};
+    for (int k = 0; k < model.segments(); ++k) total_mass += model.mass(k);
+    interval = scene.recorders.interval_s;
+    record_torques = scene.recorders.joint_torques;
+    record.wave_speed_m_s = model.wave_speed();
+    record.lambda_m = model.lambda();
+    record.settle_s = (s.ramp_cycles + 1.0) / s.f_hz;
+    record.torque.name = "torque";
+    record.torque.units = "N m";
+    record.torque.sign_convention = core::kTorqueSign;
+    const int n = model.segments();
+    record.torque.positions_s_m.push_back(0.0);
+    for (int k = 1; k < n; ++k) record.torque.positions_s_m.push_back(k * model.segment_length());
+    record.torque.positions_s_m.push_back(s.length_m);
+  }
+
+  // Lab boxes and segment velocities at time t from the current pose and heading rate.
+  void place(double t) {
+    const double h = 1e-6 / model.wave_speed() * model.lambda();  // ~1e-6 of a period
+    const Shape s0 = model.shape(t), sm = model.shape(t - h), sp = model.shape(t + h);
+    const int n = model.segments();
+    // Heading rate from the angular momentum with the shape's own rates (Newton–Euler of a body
+    // with time-varying shape): L = θ̇ (Σ m r² + Σ I) + Σ m (r × ṙ) + Σ I φ̇.
+    double inertia = 0.0, internal = 0.0;
+    std::vector<Vec3> rdot(n);
+    std::vector<double> phidot(n);
+    for (int k = 0; k < n; ++k) {
+      rdot[k] = (0.5 / h) * (sp.centre[k] - sm.centre[k]);
+      phidot[k] = (sp.angle[k] - sm.angle[k]) / (2.0 * h);
+      const Vec3 r = s0.centre[k];
+      inertia += model.mass(k) * dot(r, r) + model.inertia(k);
+      internal += model.mass(k) * cross(r, rdot[k]).z + model.inertia(k) * phidot[k];
+    }
+    heading_rate = (angular_momentum - internal) / inertia;
+    boxes.resize(n);
+    for (int k = 0; k < n; ++k) {
+      const Vec3 r = rotate_z(s0.centre[k], heading);
+      BodyBox b = horizontal_box(com + r, heading + s0.angle[k], model.segment_length(),
+                                 model.width(k), segment_height);
+      b.velocity = velocity + heading_rate * Vec3{-r.y, r.x, 0.0} + rotate_z(rdot[k], heading);
+      b.angular_velocity = {0.0, 0.0, heading_rate + phidot[k]};
+      boxes[k] = b;
+    }
+    joints.clear();
+    for (const Vec3& j : s0.joint) joints.push_back(com + rotate_z(j, heading));
+  }
+
+  double segment_height = 0.016;
+  std::vector<Vec3> joints;
+  std::vector<std::vector<double>> torque_rows;
+  std::vector<double> torque_times;
+
+  const SwimmerRecord& finish() {
+    record.torque.times_s = torque_times;
+    record.torque.values.resize(Eigen::Index(torque_rows.size()),
+                                Eigen::Index(record.torque.positions_s_m.size()));
+    for (std::size_t r = 0; r < torque_rows.size(); ++r) {
+      for (std::size_t c = 0; c < torque_rows[r].size(); ++c) {
+        record.torque.values(Eigen::Index(r), Eigen::Index(c)) = torque_rows[r][c];
+      }
+    }
+    return record;
+  }
+};
+
+class SwimmerContacts final : public Effect {
+ public:
+  explicit SwimmerContacts(std::shared_ptr<SwimmerState> s) : s_(std::move(s)) {}
+  std::string_view name() const override { return "Swimmer"; }
+  Phase phase() const override { return Phase::intruder_forces; }
+  void apply(Engine& e) override {
+    s_->place(e.time());
+    s_->contacts(e, s_->boxes, s_->force, s_->torque);
+  }
+  std::shared_ptr<SwimmerState> s_;
+};
+
+class SwimmerDynamics final : public Effect {
+ public:
+  explicit SwimmerDynamics(std::shared_ptr<SwimmerState> s) : s_(std::move(s)) {}
+  std::string_view name() const override { return "SwimmerNewtonEuler"; }
+  Phase phase() const override { return Phase::intruder_dynamics; }
+  void apply(Engine& e) override {
+    SwimmerState& s = *s_;
+    const int n = s.model.segments();
+    const double dt = e.dt();
+    // Net planar force and torque about the centre of mass.
+    Vec3 f_total;
+    double tau = 0.0;
+    for (int k = 0; k < n; ++k) {
+      f_total = f_total + s.force[k];
+      tau += s.torque[k].z + cross(s.boxes[k].centre - s.com, s.force[k]).z;
+    }
+    // Joint torques (inverse dynamics), before the state moves on: segment accelerations from
+    // the change of their velocities over the last step.
+    if (e.time() + 0.5 * dt >= s.next_sample) {
+      s.next_sample += s.interval;
+      s.record.times_s.push_back(e.time());
+      s.record.x_m.push_back(s.com.x);
+      s.record.y_m.push_back(s.com.y);
+      s.record.heading_rad.push_back(s.heading);
+      if (s.record_torques && s.have_last) {
+        std::vector<double> row(std::size_t(n) + 1, 0.0);
+        for (int j = 0; j + 1 < n; ++j) {
+          // τ_j: moment the head side exerts on the tail side (segments > j) about joint j,
+          // τ_j = Σ_{k>j} [I_k α_k + ((p_k − p_j) × (m_k a_k − F_k))_z − τ_k].
+          double t = 0.0;
+          for (int k = j + 1; k < n; ++k) {
+            const Vec3 a = (1.0 / dt) * (s.boxes[k].velocity - s.last_velocity[k]);
+            const double alpha = (s.boxes[k].angular_velocity.z - s.last_omega[k]) / dt;
+            const Vec3 arm = s.boxes[k].centre - s.joints[j];
+            t += s.model.inertia(k) * alpha + cross(arm, s.model.mass(k) * a - s.force[k]).z -
+                 s.torque[k].z;
+          }
+          // With the head towards +x, a positive z moment on the tail side turns it to the
+          // right: the body bends toward its right, which kTorqueSign counts negative.
+          row[std::size_t(j) + 1] = -t;
+        }
+        s.torque_rows.push_back(row);
+        s.torque_times.push_back(e.time());
+      }
+    }
+    s.last_velocity.resize(n);
+    s.last_omega.resize(n);
+    for (int k = 0; k < n; ++k) {
+      s.last_velocity[k] = s.boxes[k].velocity;
+      s.last_omega[k] = s.boxes[k].angular_velocity.z;
+    }
+    s.have_last = true;
+    // Symplectic Euler for the free planar motion (depth fixed).
+    s.velocity.x += dt * f_total.x / s.total_mass;
+    s.velocity.y += dt * f_total.y / s.total_mass;
+    s.com.x += dt * s.velocity.x;
+    s.com.y += dt * s.velocity.y;
+    s.angular_momentum += dt * tau;
+    s.heading += dt * s.heading_rate;
+  }
+  std::shared_ptr<SwimmerState> s_;
+};
+
+}  // namespace
+
+double SwimmerRecord::forward_speed(double from_s) const {
+  std::size_t first = times_s.size();
+  for (std::size_t i = 0; i < times_s.size(); ++i) {
+    if (times_s[i] >= from_s) {
+      first = i;
+      break;
+    }
+  }
+  if (first + 1 >= times_s.size()) return 0.0;
+  const std::size_t last = times_s.size() - 1;
+  return (x_m[last] - x_m[first]) / (times_s[last] - times_s[first]);
+}
+
+const SwimmerRecord* swimmer_record(Engine& engine) {
+  auto* dynamics = engine.find_effect<SwimmerDynamics>();
+  return dynamics ? &dynamics->s_->finish() : nullptr;
+}
+
+const RodRecord* find_rod_record(Engine& engine, const std::string& name) {
+  for (const RodRecord* r : rod_records(engine)) {
+    if (r->name == name) return r;
+  }
+  return nullptr;
+}
+
+std::vector<const RodRecord*> rod_records(Engine& engine) {
+  std::vector<const RodRecord*> out;
+  engine.for_each_effect([&](Effect& e) {
+    if (auto* rod = dynamic_cast<RodDrag*>(&e)) out.push_back(&rod->record());
+  });
+  return out;
+}
+
+std::vector<std::unique_ptr<Effect>> make_swimmer(const Scene& scene, Engine& engine) {
+  auto state = std::make_shared<SwimmerState>(scene, *scene.swimmer, engine.bed_surface_z);
+  state->segment_height = scene.swimmer->height_m;
+  std::vector<std::unique_ptr<Effect>> out;
+  out.push_back(std::make_unique<SwimmerContacts>(state));
+  out.push_back(std::make_unique<SwimmerDynamics>(state));
+  return out;
+}
+
+std::vector<BodyBox> initial_intruder_boxes(const Scene& scene, double surface_z) {
+  std::vector<BodyBox> boxes;
+  for (const auto& rod : scene.intruders) boxes.push_back(rod_box(scene, rod, surface_z));
+  if (scene.swimmer) {
+    SwimmerState s(scene, *scene.swimmer, surface_z);
+    s.segment_height = scene.swimmer->height_m;
+    s.place(0.0);
+    const auto& box = scene.container.size_m;
+    for (const auto& b : s.boxes) {
+      if (b.centre.z - b.half.z < 0.0 || b.centre.x < 0.0 || b.centre.x > box[0]) {
+        throw core::InputError(scene.file.string(), "swimmer.depth_m",
+                               core::format_value(scene.swimmer->depth_m),
+                               "the swimmer must start inside the box");
+      }
+      boxes.push_back(b);
+    }
+  }
+  return boxes;
+}
+
+int remove_overlapping(Particles& grains, const std::vector<BodyBox>& boxes) {
+  std::vector<int> keep;
+  for (std::size_t i = 0; i < grains.size(); ++i) {
+    bool hit = false;
+    for (const auto& b : boxes) {
+      Vec3 point, normal;
+      double overlap;
+      if (sphere_box_contact(b, {grains.x[i], grains.y[i], grains.z[i]}, grains.radius[i], point,
+                             normal, overlap)) {
+        hit = true;
+        break;
+      }
+    }
+    if (!hit) keep.push_back(int(i));
+  }
+  const int removed = int(grains.size() - keep.size());
+  if (removed) grains.permute(keep);
+  return removed;
+}
+
+}  // namespace scincus::dem

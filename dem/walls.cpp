@@ -1,0 +1,124 @@
+// Container walls (planes) and gravity: the force effects the engine assembles itself.
+#include <string>
+
+#include "dem/contact_law.hpp"
+#include "dem/effect_registry.hpp"
+
+namespace scincus::dem {
+namespace {
+
+// One declared plane. Uses the grain–grain kernel variant with the wall as a body of infinite mass
+// and radius; the Cundall history per grain follows reordering.
+template <class Normal, class Tangential, bool kRotation>
+class WallContacts final : public Effect {
+ public:
+  WallContacts(Wall wall, std::size_t grains)
+      : wall_(std::move(wall)), name_("Wall:" + wall_.name) {
+    if constexpr (std::is_same_v<Tangential, CundallHistory>) {
+      hx_.assign(grains, 0.0);
+      hy_.assign(grains, 0.0);
+      hz_.assign(grains, 0.0);
+    }
+  }
+  std::string_view name() const override { return name_; }
+  Phase phase() const override { return Phase::wall_forces; }
+  std::size_t bytes() const override { return hx_.capacity() * 3 * sizeof(double); }
+  void on_reorder(const std::vector<int>& new_to_old) override {
+    if constexpr (std::is_same_v<Tangential, CundallHistory>) {
+      std::vector<double> scratch(new_to_old.size());
+      for (auto* v : {&hx_, &hy_, &hz_}) {
+        for (std::size_t i = 0; i < new_to_old.size(); ++i)
+          scratch[i] = (*v)[std::size_t(new_to_old[i])];
+        v->swap(scratch);
+      }
+    }
+  }
+  void apply(Engine& e) override {
+    Particles& p = e.particles();
+    const int n = int(p.size());
+    const Vec3 nw = wall_.normal;
+    const Vec3 n_ij = (-1.0) * nw;  // from the grain towards the wall
+    const double px = wall_.point.x, py = wall_.point.y, pz = wall_.point.z;
+    const double dt = e.dt();
+    const double kt_ratio = e.scene().contact.tangential_stiffness_ratio;
+#pragma omp parallel for schedule(static) num_threads(e.threads())
+    for (int i = 0; i < n; ++i) {
+      const double dist = (p.x[i] - px) * nw.x + (p.y[i] - py) * nw.y + (p.z[i] - pz) * nw.z;
+      const double r = p.radius[i];
+      if (dist >= r) {
+        if constexpr (std::is_same_v<Tangential, CundallHistory>) hx_[i] = hy_[i] = hz_[i] = 0.0;
+        continue;
+      }
+      Vec3 v_rel{-p.vx[i], -p.vy[i], -p.vz[i]};
+      if constexpr (kRotation) {
+        v_rel = v_rel - cross(Vec3{r * p.wx[i], r * p.wy[i], r * p.wz[i]}, n_ij);
+      }
+      Vec3 f, t, h;
+      if constexpr (std::is_same_v<Tangential, CundallHistory>) h = {hx_[i], hy_[i], hz_[i]};
+      contact_force<Normal, Tangential, kRotation>(n_ij, r - dist, v_rel,
+                                                   e.wall_coefficients(p.species[i]), p.inv_mass[i],
+                                                   dt, kt_ratio, &h, f, t);
+      p.fx[i] += f.x;
+      p.fy[i] += f.y;
+      p.fz[i] += f.z;
+      if constexpr (kRotation && !std::is_same_v<Tangential, NoFriction>) {
+        p.tx[i] += r * t.x;
+        p.ty[i] += r * t.y;
+        p.tz[i] += r * t.z;
+      }
+      if constexpr (std::is_same_v<Tangential, CundallHistory>) {
+        hx_[i] = h.x;
+        hy_[i] = h.y;
+        hz_[i] = h.z;
+      }
+    }
+  }
+
+ private:
+  Wall wall_;
+  std::string name_;
+  std::vector<double> hx_, hy_, hz_;
+};
+
+class Gravity final : public Effect {
+ public:
+  explicit Gravity(const GravitySettings& g)
+      : gx_(g.acceleration_m_s2[0]), gy_(g.acceleration_m_s2[1]), gz_(g.acceleration_m_s2[2]) {}
+  std::string_view name() const override { return "Gravity"; }
+  Phase phase() const override { return Phase::body_forces; }
+  void apply(Engine& e) override {
+    Particles& p = e.particles();
+    const int n = int(p.size());
+#pragma omp parallel for schedule(static) num_threads(e.threads())
+    for (int i = 0; i < n; ++i) {
+      p.fx[i] += p.mass[i] * gx_;
+      p.fy[i] += p.mass[i] * gy_;
+      p.fz[i] += p.mass[i] * gz_;
+    }
+  }
+
+ private:
+  double gx_, gy_, gz_;
+};
+
+}  // namespace
+
+std::vector<std::unique_ptr<Effect>> make_walls(const Scene& scene, Engine& engine) {
+  std::vector<std::unique_ptr<Effect>> out;
+  for (const Wall& wall : engine.walls()) {
+    dispatch_contact_model(
+        scene.contact.normal, scene.contact.tangential, scene.contact.rotation,
+        [&]<class N, class T, bool R>() {
+          out.push_back(std::make_unique<WallContacts<N, T, R>>(wall, engine.particles().size()));
+        });
+  }
+  return out;
+}
+
+std::vector<std::unique_ptr<Effect>> make_gravity(const Scene& scene, Engine&) {
+  std::vector<std::unique_ptr<Effect>> out;
+  out.push_back(std::make_unique<Gravity>(*scene.gravity));
+  return out;
+}
+
+}  // namespace scincus::dem

@@ -1,0 +1,133 @@
+#pragma once
+// From a multi-channel EMG recording to bursts: filter (band-pass + notch as one cascade of
+// sections, zero-phase), condition (envelope, TKEO or Bonato's test function), take the statistics
+// of a rest window of that same processed signal, detect (onset, offset) pairs with minimum
+// duration and gap rules, and measure each burst on the rectified filtered signal.
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/burst.hpp"
+#include "core/signal.hpp"
+
+namespace scincus::emg {
+
+enum class Method { threshold, double_threshold, tkeo };
+std::string_view to_string(Method method);
+bool parse(std::string_view text, Method& method);
+
+enum class EnvelopeKind { rectify, rms, hilbert };
+std::string_view to_string(EnvelopeKind kind);
+bool parse(std::string_view text, EnvelopeKind& kind);
+
+struct BurstOptions {
+  double band_low_hz = 20.0;    // band-pass edges (Butterworth, zero-phase: −6 dB at each edge)
+  double band_high_hz = 450.0;  // must be below fs/2
+  int order = 4;                // band-pass order (even; 4 = 2nd-order prototype). Cost: ~linear
+  bool detrend = true;          // remove DC and linear drift before filtering
+  double notch_hz = 0.0;        // mains frequency (50 or 60); 0 = no notch
+  int notch_harmonics = 0;  // harmonics notched besides the fundamental; 0 = all below band_high
+  double notch_q = 30.0;    // notch quality factor (bandwidth f/q)
+  Method method = Method::threshold;
+  EnvelopeKind envelope = EnvelopeKind::rectify;
+  double envelope_hz = 50.0;    // envelope low-pass cutoff (rectify, hilbert; also TKEO)
+  double rms_window_ms = 25.0;  // moving-RMS window (envelope = rms)
+  double h = 4.0;  // threshold = rest mean + h·rest SD of the processed signal (4, not the usual
+                   // 2–3: the 50 Hz detection envelope is wider; refine places the onset)
+  double tkeo_h = 8.0;  // the same rule for the TKEO method: |ψ| is heavier-tailed at rest, so a
+                        // higher h gives the same false-alarm rate (docs/emg.md)
+  double min_duration_ms = 30.0;
+  double min_gap_ms = 50.0;   // gaps shorter than this are merged into one burst
+  bool rest_auto = true;      // find the quietest window of rest_window_s automatically
+  double rest_start_s = 0.0;  // explicit rest window on the recording's clock (rest_auto false)
+  double rest_end_s = 0.0;
+  double rest_window_s = 0.5;      // length of the automatic rest window
+  double min_rest_s = 0.1;         // a shorter rest window is an error (statistics too noisy)
+  double bonato_p = 0.01;          // double threshold: per-sample false-alarm probability at rest
+  double bonato_window_ms = 25.0;  // double threshold: window of the sample-count test
+  double bonato_fraction =
+      0.25;            // double threshold: fraction of the window above the first threshold
+  bool refine = true;  // move each onset/offset to the variance change point nearby
+  double refine_window_ms = 40.0;  // search half-width around the detected crossing
+  bool median_frequency = true;    // Welch median frequency of each burst (FFTW)
+  int psd_segment = 256;           // Welch segment length for the per-burst spectra
+
+  template <class V>
+  void visit(V& v) {
+    v("band_low_hz", band_low_hz, "band-pass low edge, Hz");
+    v("band_high_hz", band_high_hz, "band-pass high edge, Hz");
+    v("order", order, "band-pass Butterworth order (even)");
+    v("detrend", detrend, "remove DC and linear drift first");
+    v("notch_hz", notch_hz, "mains notch frequency, Hz (0 = none)");
+    v("notch_harmonics", notch_harmonics,
+      "harmonics notched besides the fundamental (0 = all in band)");
+    v("notch_q", notch_q, "notch quality factor");
+    v("method", method, "threshold | double-threshold | tkeo");
+    v("envelope", envelope, "rectify | rms | hilbert");
+    v("envelope_hz", envelope_hz, "envelope low-pass cutoff, Hz");
+    v("rms_window_ms", rms_window_ms, "moving RMS window, ms");
+    v("h", h, "threshold = rest mean + h * rest SD");
+    v("tkeo_h", tkeo_h, "h for the TKEO method");
+    v("min_duration_ms", min_duration_ms, "shortest burst kept, ms");
+    v("min_gap_ms", min_gap_ms, "shorter gaps are merged, ms");
+    v("rest_auto", rest_auto, "find the quietest window as rest");
+    v("rest_start_s", rest_start_s, "rest window start, s (recording clock)");
+    v("rest_end_s", rest_end_s, "rest window end, s (recording clock)");
+    v("rest_window_s", rest_window_s, "automatic rest window length, s");
+    v("min_rest_s", min_rest_s, "shortest rest window accepted, s");
+    v("bonato_p", bonato_p, "double threshold: false-alarm probability per sample");
+    v("bonato_window_ms", bonato_window_ms, "double threshold: window, ms");
+    v("bonato_fraction", bonato_fraction, "double threshold: fraction of window above threshold");
+    v("refine", refine, "refine onsets/offsets at the maximum-likelihood variance change point");
+    v("refine_window_ms", refine_window_ms, "refinement search half-width, ms");
+    v("median_frequency", median_frequency, "compute each burst's median frequency");
+    v("psd_segment", psd_segment, "Welch segment length for burst spectra, samples");
+  }
+};
+
+// Rejects impossible settings for this sampling rate and record length, naming the field.
+void validate(const BurstOptions& options, double fs_hz, double duration_s);
+
+struct ChannelBursts {
+  std::string name;
+  double fs_hz = 0.0;
+  double rest_start_s = 0.0;  // the rest window used (trial clock)
+  double rest_end_s = 0.0;
+  bool rest_auto = true;
+  double rest_mean = 0.0;  // of the processed signal in the rest window
+  double rest_sd = 0.0;
+  double threshold = 0.0;       // rest_mean + h·rest_sd
+  double rest_intensity = 0.0;  // mean |filtered| over the rest window (area / duration at rest)
+  core::BurstTable bursts;
+};
+
+struct EmgAnalysis {
+  std::vector<ChannelBursts> channels;
+  core::BurstTable bursts() const;                         // all channels, channel index set
+  double filter_s = 0.0, detect_s = 0.0, metrics_s = 0.0;  // per-phase wall time
+};
+
+// A sample interval [onset, offset) in samples; offset == size means the burst runs off the end.
+struct Interval {
+  std::size_t onset = 0;
+  std::size_t offset = 0;
+};
+
+// Runs of x > threshold, gaps shorter than min_gap merged, then runs shorter than min_duration
+// dropped (in samples).
+std::vector<Interval> threshold_intervals(const std::vector<double>& x, double threshold,
+                                          std::size_t min_duration, std::size_t min_gap);
+
+// Band-pass-filters one channel (detrend, band-pass, notch) in place.
+void filter_channel(std::vector<double>& x, double fs_hz, const BurstOptions& options);
+
+// One channel: filtered signal → bursts (times on the trial clock: time_offset_s + i/fs).
+ChannelBursts detect_channel(std::vector<double> filtered, double fs_hz, double time_offset_s,
+                             const BurstOptions& options, int channel_index = 0);
+
+// The whole recording (filter + detect + metrics per channel).
+EmgAnalysis analyze_emg(const core::EmgRecording& recording, const BurstOptions& options);
+
+}  // namespace scincus::emg

@@ -1,0 +1,27 @@
+#pragma once
+// Spectra with FFTW: Welch power spectral density, mean and median frequency, and the analytic
+// signal's magnitude (Hilbert envelope).
+#include <span>
+#include <vector>
+
+namespace scincus::emg {
+
+struct Psd {
+  std::vector<double> frequency_hz;
+  std::vector<double> power;  // one-sided density, units²/Hz
+};
+
+// Welch's method: Hann windows of segment_samples (a power of two is fastest) with 50 % overlap,
+// linear detrend-free (mean removed per segment), density scaling like scipy.signal.welch. A signal
+// shorter than one segment uses one segment of its own length.
+Psd welch_psd(std::span<const double> x, double fs_hz, int segment_samples = 1024);
+
+// Power-weighted mean frequency and the frequency splitting the power in two halves
+// (interpolated between bins). NaN when the spectrum has no power.
+double mean_frequency(const Psd& psd);
+double median_frequency(const Psd& psd);
+
+// |analytic signal| by FFT (zero the negative frequencies, double the positive ones).
+std::vector<double> hilbert_envelope(std::span<const double> x);
+
+}  // namespace scincus::emg

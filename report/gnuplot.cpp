@@ -1,0 +1,305 @@
+#include "report/gnuplot.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "core/atomic_output.hpp"
+#include "core/error.hpp"
+
+namespace scincus::report {
+namespace {
+
+// A gnuplot double-quoted string (the terminals run noenhanced, so only quotes and backslashes
+// need escaping).
+std::string quoted(const std::string& text) {
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (c == '\n') {
+      out += "\\n";
+      continue;
+    }
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string shell_quoted(const std::string& text) {
+  std::string out = "'";
+  for (char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+std::string number(double value) {
+  return std::isfinite(value) ? fmt::format("{:.9g}", value) : std::string("NaN");
+}
+
+void check_name(const std::string& name) {
+  const bool ok = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+  });
+  if (!ok) throw core::InputError("", "figure name", name, "letters, digits, '_' and '-'");
+}
+
+const char* style_text(SeriesStyle style) {
+  switch (style) {
+    case SeriesStyle::points:
+      return "points pt 7 ps 1.2";
+    case SeriesStyle::lines:
+      return "lines";
+    case SeriesStyle::linespoints:
+      return "linespoints pt 7 ps 1.0";
+    case SeriesStyle::errorbars:
+      return "yerrorbars pt 7 ps 1.2";
+    case SeriesStyle::filled_steps:
+      return "filledcurves y1=0";
+  }
+  return "lines";
+}
+
+struct Blocks {
+  std::ostringstream data;
+  int count = 0;
+  int add_series(const Series& series) {
+    if (count) data << "\n\n";
+    data << "# " << (series.title.empty() ? "series" : series.title) << "\n";
+    for (std::size_t i = 0; i < series.x.size() && i < series.y.size(); ++i) {
+      data << number(series.x[i]) << ' ' << number(series.y[i]);
+      if (!series.y_error.empty()) {
+        data << ' ' << number(i < series.y_error.size() ? series.y_error[i] : 0.0);
+      }
+      data << '\n';
+    }
+    return count++;
+  }
+};
+
+bool has_points(const Series& series) {
+  for (std::size_t i = 0; i < series.x.size() && i < series.y.size(); ++i) {
+    if (std::isfinite(series.x[i]) && std::isfinite(series.y[i])) return true;
+  }
+  return false;
+}
+
+void panel_script(std::ostringstream& gp, const Panel& panel, const std::string& data_file,
+                  Blocks& blocks) {
+  gp << "  reset\n";
+  gp << "  set grid lc rgb '#dddddd'\n";
+  gp << "  set title " << quoted(panel.title) << "\n";
+  gp << "  set xlabel " << quoted(panel.x_label) << "\n";
+  gp << "  set ylabel " << quoted(panel.y_label) << "\n";
+  gp << (panel.key ? "  set key top right box opaque\n" : "  unset key\n");
+  const bool second = std::any_of(panel.series.begin(), panel.series.end(),
+                                  [](const Series& s) { return s.second_axis; });
+  if (second) {
+    gp << "  set y2label " << quoted(panel.y2_label) << "\n  set ytics nomirror\n  set y2tics\n";
+  }
+  if (panel.x_range) {
+    gp << "  set xrange [" << number(panel.x_range->first) << ":" << number(panel.x_range->second)
+       << "]\n";
+  }
+  if (panel.y_range) {
+    gp << "  set yrange [" << number(panel.y_range->first) << ":" << number(panel.y_range->second)
+       << "]\n";
+  }
+  int object = 1;
+  for (const auto& shade : panel.shades) {
+    gp << "  set object " << object++ << " rect from " << number(shade.x_from) << ", graph 0 to "
+       << number(shade.x_to) << ", graph 1 fc rgb " << quoted(shade.color)
+       << " fs solid 0.6 noborder behind\n";
+  }
+  int label = 1;
+  double y_note = 0.95;
+  for (const auto& note : panel.notes) {
+    gp << "  set label " << label++ << " " << quoted(note) << " at graph 0.02, graph "
+       << number(y_note) << " font ',9'\n";
+    y_note -= 0.06;
+  }
+  std::vector<std::string> plots;
+  for (const auto& series : panel.series) {
+    if (!has_points(series)) continue;
+    const int index = blocks.add_series(series);
+    std::string columns = series.style == SeriesStyle::errorbars ? "1:2:3" : "1:2";
+    std::string item = fmt::format("{} index {} using {} with {} lw {}", quoted(data_file), index,
+                                   columns, style_text(series.style), number(series.line_width));
+    if (!series.color.empty()) item += " lc rgb " + quoted(series.color);
+    if (series.style == SeriesStyle::filled_steps) item += " fs transparent solid 0.35 noborder";
+    if (series.second_axis) item += " axes x1y2";
+    item += series.title.empty() ? " notitle" : " title " + quoted(series.title);
+    plots.push_back(item);
+    if (!series.labels.empty()) {
+      for (std::size_t i = 0; i < series.labels.size() && i < series.x.size(); ++i) {
+        if (!std::isfinite(series.x[i]) || !std::isfinite(series.y[i])) continue;
+        gp << "  set label " << label++ << " " << quoted(series.labels[i]) << " at first "
+           << number(series.x[i]) << (series.second_axis ? ", second " : ", first ")
+           << number(series.y[i]) << " offset 0.8, 0.8 font ',8'\n";
+      }
+    }
+  }
+  if (plots.empty()) {
+    gp << "  set label " << label << " 'no data' at graph 0.45, graph 0.5\n";
+    if (!panel.x_range) gp << "  set xrange [0:1]\n";
+    if (!panel.y_range) gp << "  set yrange [0:1]\n";
+    gp << "  plot NaN notitle\n";
+    return;
+  }
+  gp << "  plot ";
+  for (std::size_t i = 0; i < plots.size(); ++i) gp << (i ? ", \\\n       " : "") << plots[i];
+  gp << "\n";
+}
+
+void heatmap_data(std::ostringstream& data, const Heatmap& map) {
+  const core::Field& field = *map.field;
+  // At most ~400 time rows: a figure cannot show more, and the files stay small.
+  const int rows = field.time_count();
+  const int stride = std::max(1, rows / 400);
+  for (int i = 0; i < rows; i += stride) {
+    for (int j = 0; j < field.position_count(); ++j) {
+      data << number(field.times_s[std::size_t(i)]) << ' '
+           << number(field.positions_s_m[std::size_t(j)] * map.position_scale) << ' '
+           << number(field.values(i, j)) << '\n';
+    }
+    data << '\n';
+  }
+}
+
+void heatmap_script(std::ostringstream& gp, const Heatmap& map, const std::string& data_file) {
+  const core::Field& field = *map.field;
+  double extent = 0.0;
+  for (Eigen::Index k = 0; k < field.values.size(); ++k) {
+    const double v = field.values.data()[k];
+    if (std::isfinite(v)) extent = std::max(extent, std::abs(v));
+  }
+  if (!(extent > 0.0)) extent = 1.0;
+  gp << "  reset\n";
+  gp << "  set title " << quoted(map.title) << "\n";
+  gp << "  set xlabel " << quoted(map.x_label) << "\n";
+  gp << "  set ylabel " << quoted(map.y_label) << "\n";
+  gp << "  set cblabel " << quoted(map.cb_label) << "\n";
+  gp << "  set view map\n  set pm3d map corners2color c1\n  unset key\n  set yrange [*:*] "
+        "reverse\n";
+  if (map.symmetric) {
+    gp << "  set palette defined (-1 '#2166ac', 0 '#f7f7f7', 1 '#b2182b')\n";
+    gp << "  set cbrange [" << number(-extent) << ":" << number(extent) << "]\n";
+  } else {
+    gp << "  set palette rgbformulae 33,13,10\n";
+  }
+  if (!field.sign_convention.empty()) {
+    gp << "  set label 1 " << quoted(field.sign_convention)
+       << " at screen 0.02, screen 0.02 font ',8'\n";
+  }
+  gp << "  splot " << quoted(data_file) << " using 1:2:3 with pm3d notitle\n";
+}
+
+}  // namespace
+
+std::string gnuplot_script(const Figure& figure, const RenderOptions& options) {
+  check_name(figure.name);
+  const std::string data_file = figure.name + ".dat";
+  const int panels = figure.heatmap ? 1 : std::max<int>(1, int(figure.panels.size()));
+  const int height =
+      panels == 1 ? figure.height_px : std::min(1800, figure.height_px * panels / 2 + 120);
+  std::ostringstream body;
+  Blocks blocks;
+  if (figure.heatmap) {
+    heatmap_script(body, *figure.heatmap, data_file);
+  } else {
+    if (panels > 1) body << "  set multiplot layout " << panels << ",1\n";
+    for (const auto& panel : figure.panels) panel_script(body, panel, data_file, blocks);
+    if (panels > 1) body << "  unset multiplot\n";
+  }
+  std::ostringstream gp;
+  gp << "# " << figure.name << ": written by scincus. Edit and rerun from this folder:\n"
+     << "#   gnuplot " << figure.name << ".gp\n"
+     << "# Data: " << data_file << " (one block per series, select with 'index').\n";
+  std::vector<std::pair<std::string, std::string>> outputs;
+  if (options.png) {
+    outputs.emplace_back(fmt::format("pngcairo size {},{} noenhanced font {}", figure.width_px,
+                                     height, quoted(options.font)),
+                         figure.name + ".png");
+  }
+  if (options.svg) {
+    outputs.emplace_back(fmt::format("svg size {},{} noenhanced font {} background '#ffffff'",
+                                     figure.width_px, height, quoted(options.font)),
+                         figure.name + ".svg");
+  }
+  for (const auto& [terminal, file] : outputs) {
+    gp << "set terminal " << terminal << "\nset output " << quoted(file) << "\n"
+       << body.str() << "set output\n";
+  }
+  return gp.str();
+}
+
+namespace {
+std::string figure_data(const Figure& figure) {
+  std::ostringstream data;
+  if (figure.heatmap) {
+    heatmap_data(data, *figure.heatmap);
+    return data.str();
+  }
+  // Same block order as the script: replay the panels.
+  Blocks blocks;
+  std::ostringstream ignored;
+  for (const auto& panel : figure.panels) panel_script(ignored, panel, "", blocks);
+  return blocks.data.str();
+}
+}  // namespace
+
+bool gnuplot_available(const RenderOptions& options) {
+  const std::string command = shell_quoted(options.gnuplot) + " --version >/dev/null 2>&1";
+  return std::system(command.c_str()) == 0;
+}
+
+FigureFiles render_figure(const std::filesystem::path& folder_in, const Figure& figure,
+                          const RenderOptions& options) {
+  check_name(figure.name);
+  if (figure.heatmap && !figure.heatmap->field) {
+    throw core::InputError("", "figure " + figure.name, "no field", "a field for the heatmap");
+  }
+  std::filesystem::create_directories(folder_in);
+  // Absolute, since gnuplot runs after a cd into the folder.
+  const std::filesystem::path folder = std::filesystem::absolute(folder_in);
+  FigureFiles files;
+  files.name = figure.name;
+  files.data = folder / (figure.name + ".dat");
+  files.script = folder / (figure.name + ".gp");
+  files.png = folder / (figure.name + ".png");
+  files.svg = folder / (figure.name + ".svg");
+  core::write_text_file(files.data, figure_data(figure));
+  core::write_text_file(files.script, gnuplot_script(figure, options));
+  const auto log = folder / (figure.name + ".log");
+  const std::string command =
+      "cd " + shell_quoted(folder.string()) + " && " + shell_quoted(options.gnuplot) + " " +
+      shell_quoted(figure.name + ".gp") + " >" + shell_quoted(log.string()) + " 2>&1";
+  const int status = std::system(command.c_str());
+  std::string output;
+  {
+    std::ifstream stream(log);
+    std::ostringstream text;
+    text << stream.rdbuf();
+    output = text.str();
+  }
+  std::error_code ec;
+  std::filesystem::remove(log, ec);
+  auto good = [](const std::filesystem::path& path) {
+    std::error_code error;
+    return std::filesystem::exists(path, error) && std::filesystem::file_size(path, error) > 0;
+  };
+  files.rendered =
+      status == 0 && (!options.png || good(files.png)) && (!options.svg || good(files.svg));
+  if (!files.rendered) {
+    files.message = "gnuplot failed (exit status " + std::to_string(status) + ")";
+    if (!output.empty()) {
+      const auto line_end = output.find('\n');
+      files.message += ": " + output.substr(0, std::min<std::size_t>(line_end, 300));
+    }
+  }
+  return files;
+}
+
+}  // namespace scincus::report

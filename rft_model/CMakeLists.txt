@@ -1,0 +1,3 @@
+scincus_add_module(rft_model
+  SOURCES force_law.cpp body.cpp self_propulsion.cpp forcelaw_fit.cpp sweep.cpp
+  DEPENDS scincus_core Ceres::ceres Eigen3::Eigen)

@@ -1,0 +1,65 @@
+#pragma once
+// Fitting a granular force law to a drag table: ψ (deg), F⊥, F∥ (force per unit area), optionally
+// the depth of each row. This is how a lab's rod-drag measurements, or the DEM rod-drag runs,
+// become a medium. Least squares over both components with Ceres (automatic derivatives), standard
+// errors from ceres::Covariance scaled by the residual variance.
+//
+// DRAG.csv:
+//   # units: psi_deg=deg, f_perp=Pa, f_par=Pa, depth_m=m     (optional; forces in Pa, kPa, N/m2,
+//   N/cm2) psi_deg,f_perp,f_par[,depth_m] 0,1.2e3,2.6e3
+//   ...
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/wave.hpp"
+#include "rft_model/force_law.hpp"
+
+namespace scincus::rft {
+
+struct DragRow {
+  double psi_deg = 0.0, f_perp_pa = 0.0, f_par_pa = 0.0;
+  double depth_m = 0.0;  // 0 when the table has no depth column
+};
+
+struct DragTable {
+  std::string source;  // file name, for messages and the medium's provenance
+  std::vector<DragRow> rows;
+  bool has_depth = false;
+  std::string units_line;  // the `# units:` comment as written, if any
+};
+
+// Reads DRAG.csv; InputError naming file, line and column for a malformed row, a missing column,
+// ψ outside [0°, 90°], a non-finite value or an unknown force unit.
+DragTable read_drag_table(const std::filesystem::path& path);
+
+// Residual of one row for parameters p = (C_S, C_F, C_L, γ): model − measured, both components.
+struct DragResidual {
+  ForceLaw law = ForceLaw::seed;
+  double psi_rad = 0.0, f_perp = 0.0, f_par = 0.0, depth_factor = 1.0;
+
+  template <class T>
+  bool operator()(const T* p, T* residual) const {
+    const LawCoefficients<T> c{p[0], p[1], p[2], p[3], T(0.0), T(0.0)};
+    const Eigen::Matrix<T, 2, 1> m = law_magnitudes(law, c, T(psi_rad));
+    residual[0] = T(depth_factor) * m(0) - T(f_perp);
+    residual[1] = T(depth_factor) * m(1) - T(f_par);
+    return true;
+  }
+};
+
+struct ForceLawFit {
+  Medium medium;  // the fitted medium (coefficients at reference_depth_m)
+  core::Estimate c_s, c_f, c_l, gamma;
+  double rms_residual_pa = 0.0;  // root mean square over both components of all rows
+  int rows = 0;
+  int iterations = 0;
+  std::string message;  // Ceres's report, never empty
+};
+
+// Fits the seed or friction law. The reference depth is the mean depth of the rows (or the
+// medium default when the table has none); rows at other depths scale by the linear depth factor.
+// SolveError when the fit does not converge or the table has fewer rows than needed.
+ForceLawFit fit_force_law(const DragTable& table, ForceLaw law);
+
+}  // namespace scincus::rft

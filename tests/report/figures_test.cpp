@@ -1,0 +1,135 @@
+// Figures: the data, script, PNG and SVG written beside each other; renderings are real images.
+#include "report/gnuplot.hpp"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "core/error.hpp"
+#include "core/units.hpp"
+#include "tests/report/image_checks.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace scincus::report {
+namespace {
+
+using report::testing::png_grey_sd;
+using report::testing::png_signature;
+using report::testing::svg_elements;
+
+Panel sine_panel() {
+  Panel panel;
+  panel.title = "phase lag vs position";
+  panel.x_label = "s (SVL)";
+  panel.y_label = "lag (cycles); onset after maximal convexity > 0";
+  Series measured;
+  measured.title = "measured mean ± SD";
+  measured.style = SeriesStyle::errorbars;
+  Series model;
+  model.title = "RFT";
+  model.style = SeriesStyle::lines;
+  for (int i = 0; i < 5; ++i) {
+    measured.x.push_back(0.3 + 0.2 * i);
+    measured.y.push_back(0.1 - 0.05 * i);
+    measured.y_error.push_back(0.02);
+    measured.labels.push_back("n=" + std::to_string(4 + i));
+  }
+  for (int i = 0; i <= 50; ++i) {
+    model.x.push_back(0.3 + 0.016 * i);
+    model.y.push_back(0.1 - 0.25 * 0.016 * i);
+  }
+  panel.series = {measured, model};
+  panel.shades = {{0.45, 0.55, "#dddddd"}};
+  panel.notes = {"sign: lag > 0 when the onset follows maximal convexity"};
+  return panel;
+}
+
+bool gnuplot_or_skip() {
+  return gnuplot_available();
+}
+
+TEST(Figures, LinePlotRendersToPngAndSvgWithScript) {
+  if (!gnuplot_or_skip()) GTEST_SKIP() << "gnuplot is not installed";
+  scincus::testing::TempDir dir;
+  Figure figure;
+  figure.name = "phase_lag";
+  figure.panels = {sine_panel()};
+  const auto files = render_figure(dir.path(), figure);
+  ASSERT_TRUE(files.rendered) << files.message;
+  EXPECT_TRUE(png_signature(files.png));
+  EXPECT_GT(png_grey_sd(files.png), 5.0);  // a blank white canvas has SD 0
+  EXPECT_GT(svg_elements(files.svg), 10);
+  // The script is self-contained: rerunning it from its folder reproduces the renderings.
+  std::filesystem::remove(files.png);
+  const std::string rerun = "cd '" + dir.path().string() + "' && gnuplot phase_lag.gp";
+  ASSERT_EQ(std::system(rerun.c_str()), 0);
+  EXPECT_TRUE(png_signature(files.png));
+  const std::string script = scincus::testing::read_file(files.script);
+  EXPECT_NE(script.find("phase_lag.dat"), std::string::npos);
+  EXPECT_NE(script.find("pngcairo"), std::string::npos);
+}
+
+TEST(Figures, StackedPanelsAndEmptySeries) {
+  if (!gnuplot_or_skip()) GTEST_SKIP() << "gnuplot is not installed";
+  scincus::testing::TempDir dir;
+  Figure figure;
+  figure.name = "stacked";
+  Panel empty;
+  empty.title = "nothing measured";
+  Series nan_only;
+  nan_only.x = {std::nan("")};
+  nan_only.y = {1.0};
+  empty.series = {nan_only};
+  Panel traces = sine_panel();
+  traces.series[1].second_axis = true;
+  traces.y2_label = "kappa (1/m)";
+  figure.panels = {traces, empty, sine_panel()};
+  const auto files = render_figure(dir.path(), figure);
+  ASSERT_TRUE(files.rendered) << files.message;
+  EXPECT_GT(png_grey_sd(files.png), 5.0);
+}
+
+TEST(Figures, HeatmapOfAField) {
+  if (!gnuplot_or_skip()) GTEST_SKIP() << "gnuplot is not installed";
+  scincus::testing::TempDir dir;
+  core::Field field;
+  field.name = "curvature";
+  field.sign_convention = core::kCurvatureSign;
+  for (int i = 0; i < 100; ++i) field.times_s.push_back(i * 0.01);
+  for (int j = 0; j < 20; ++j) field.positions_s_m.push_back(j * 0.005);
+  field.values.resize(100, 20);
+  for (int i = 0; i < 100; ++i) {
+    for (int j = 0; j < 20; ++j) {
+      field.values(i, j) = 40.0 * std::sin(core::kTwoPi * (3.0 * i * 0.01 - j * 0.05));
+    }
+  }
+  Figure figure;
+  figure.name = "curvature_space_time";
+  figure.heatmap = Heatmap{&field, "curvature", "time (s)", "s (mm)", "kappa (1/m)"};
+  const auto files = render_figure(dir.path(), figure);
+  ASSERT_TRUE(files.rendered) << files.message;
+  EXPECT_GT(png_grey_sd(files.png), 10.0);
+  EXPECT_GT(svg_elements(files.svg), 100);
+}
+
+TEST(Figures, MissingGnuplotIsReportedNotThrown) {
+  scincus::testing::TempDir dir;
+  Figure figure;
+  figure.name = "x";
+  figure.panels = {sine_panel()};
+  RenderOptions options;
+  options.gnuplot = "/nonexistent/gnuplot";
+  const auto files = render_figure(dir.path(), figure, options);
+  EXPECT_FALSE(files.rendered);
+  EXPECT_FALSE(files.message.empty());
+  EXPECT_TRUE(std::filesystem::exists(files.script));  // the script is still there to run later
+}
+
+TEST(Figures, BadNameIsAnInputError) {
+  Figure figure;
+  figure.name = "../escape";
+  EXPECT_THROW(gnuplot_script(figure, {}), core::InputError);
+}
+
+}  // namespace
+}  // namespace scincus::report

@@ -1,0 +1,127 @@
+// Force-law fitting: the cost functor's derivatives, recovery of known coefficients, drag tables.
+#include "rft_model/forcelaw_fit.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <random>
+
+#include <ceres/ceres.h>
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include "core/error.hpp"
+#include "core/units.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace scincus::rft {
+namespace {
+
+// Derivative check: the automatic Jacobian of DragResidual against central finite differences
+// (step 1e-6 relative; the residual is smooth in the coefficients, so the difference error is
+// O(h²) ≈ 1e-12 relative and 1e-6 leaves room for rounding).
+TEST(ForceLawFit, CostFunctorDerivativesMatchFiniteDifferences) {
+  for (ForceLaw law : {ForceLaw::seed, ForceLaw::friction}) {
+    for (double psi_deg : {0.0, 10.0, 45.0, 80.0, 90.0}) {
+      DragResidual functor{law, core::deg_to_rad(psi_deg), 900.0, 300.0, 1.3};
+      ceres::AutoDiffCostFunction<DragResidual, 2, 4> automatic(new DragResidual(functor));
+      double p[4] = {1.0e4, 1.5e3, 1.25e3, 2.0};
+      const double* parameters[1] = {p};
+      double residual[2], jacobian[8];
+      double* jacobians[1] = {jacobian};
+      ASSERT_TRUE(automatic.Evaluate(parameters, residual, jacobians));
+      for (int k = 0; k < 4; ++k) {
+        const double h = 1e-6 * std::max(1.0, std::abs(p[k]));
+        double plus[4], minus[4], r_plus[2], r_minus[2];
+        std::copy(p, p + 4, plus);
+        std::copy(p, p + 4, minus);
+        plus[k] += h;
+        minus[k] -= h;
+        functor(plus, r_plus);
+        functor(minus, r_minus);
+        for (int i = 0; i < 2; ++i) {
+          const double numeric = (r_plus[i] - r_minus[i]) / (2.0 * h);
+          EXPECT_NEAR(jacobian[i * 4 + k], numeric, 1e-6 * (1.0 + std::abs(numeric)))
+              << to_string(law) << " psi " << psi_deg << " parameter " << k;
+        }
+      }
+    }
+  }
+}
+
+// Constructed ground truth: a drag table generated from known coefficients with Gaussian noise of
+// 2 % of the broadside force; the fit must recover every coefficient within 3 standard errors
+// (a 99.7 % interval, for each of the 4 coefficients and 2 laws with a fixed seed).
+TEST(ForceLawFit, RecoversKnownCoefficientsWithinStandardErrors) {
+  testing::TempDir dir;
+  for (ForceLaw law : {ForceLaw::seed, ForceLaw::friction}) {
+    const LawCoefficients<double> truth{8000.0, 1200.0, 900.0, 1.7, 0.0, 0.0};
+    std::mt19937 rng(law == ForceLaw::seed ? 11u : 12u);
+    std::normal_distribution<double> noise(0.0, 0.02 * 8000.0);
+    const auto path = dir / fmt::format("drag_{}.csv", to_string(law));
+    std::ofstream csv(path);
+    csv << "# units: psi_deg=deg, f_perp=kPa, f_par=kPa\npsi_deg,f_perp,f_par\n";
+    for (int repeat = 0; repeat < 3; ++repeat) {
+      for (double psi_deg = 0.0; psi_deg <= 90.0; psi_deg += 5.0) {
+        const auto m = law_magnitudes(law, truth, core::deg_to_rad(psi_deg));
+        csv << psi_deg << "," << (m(0) + noise(rng)) / 1e3 << "," << (m(1) + noise(rng)) / 1e3
+            << "\n";
+      }
+    }
+    csv.close();
+    const ForceLawFit fit = fit_force_law(read_drag_table(path), law);
+    EXPECT_EQ(fit.rows, 57);
+    const std::pair<core::Estimate, double> checks[] = {
+        {fit.c_s, truth.c_s}, {fit.c_f, truth.c_f}, {fit.c_l, truth.c_l}, {fit.gamma, truth.gamma}};
+    for (const auto& [estimate, value] : checks) {
+      ASSERT_TRUE(std::isfinite(estimate.se));
+      EXPECT_GT(estimate.se, 0.0);
+      EXPECT_LT(std::abs(estimate.value - value), 3.0 * estimate.se)
+          << to_string(law) << " " << estimate.value << " vs " << value << " se " << estimate.se;
+    }
+    // The residual matches the noise level (0.02 × 8000 Pa = 160 Pa) within 25 %.
+    EXPECT_NEAR(fit.rms_residual_pa, 160.0, 40.0);
+    EXPECT_EQ(fit.medium.law, law);
+  }
+}
+
+TEST(ForceLawFit, DepthColumnSetsReferenceDepthAndScales) {
+  testing::TempDir dir;
+  const LawCoefficients<double> truth{5000.0, 800.0, 600.0, 2.5, 0.0, 0.0};
+  std::ofstream csv(dir / "d.csv");
+  csv << "psi_deg,f_perp,f_par,depth_m\n";
+  for (double depth : {0.05, 0.10}) {
+    for (double psi_deg = 0.0; psi_deg <= 90.0; psi_deg += 10.0) {
+      const auto m = law_magnitudes(ForceLaw::seed, truth, core::deg_to_rad(psi_deg));
+      const double factor = depth / 0.075;  // exact data, reference depth = mean depth 0.075 m
+      csv << psi_deg << "," << factor * m(0) << "," << factor * m(1) << "," << depth << "\n";
+    }
+  }
+  csv.close();
+  const ForceLawFit fit = fit_force_law(read_drag_table(dir / "d.csv"), ForceLaw::seed);
+  EXPECT_NEAR(fit.medium.reference_depth_m, 0.075, 1e-15);
+  EXPECT_NEAR(fit.c_s.value, truth.c_s, 1e-6 * truth.c_s);
+  EXPECT_NEAR(fit.gamma.value, truth.gamma, 1e-6);
+  // Exact data: the residual is set by Ceres's stopping tolerances, below 1e-6 of C_S.
+  EXPECT_LT(fit.rms_residual_pa, 1e-6 * truth.c_s);
+}
+
+TEST(DragTable, BadRowsNameLineAndColumn) {
+  testing::TempDir dir;
+  auto expect = [&](const std::string& text, const std::string& needle) {
+    std::ofstream(dir / "t.csv") << text;
+    try {
+      read_drag_table(dir / "t.csv");
+      FAIL() << text;
+    } catch (const core::InputError& error) {
+      EXPECT_NE(std::string(error.what()).find(needle), std::string::npos) << error.what();
+    }
+  };
+  expect("psi_deg,f_perp\n0,1\n", "missing column f_par");
+  expect("psi_deg,f_perp,f_par\n0,1,2\n10,abc,2\n", "line 3, column f_perp");
+  expect("psi_deg,f_perp,f_par\n95,1,2\n", "line 2, column psi_deg");
+  expect("psi_deg,f_perp,f_par\n10,nan,2\n", "line 2, column f_perp");
+  expect("# units: f_perp=furlongs\npsi_deg,f_perp,f_par\n", "furlongs");
+}
+
+}  // namespace
+}  // namespace scincus::rft

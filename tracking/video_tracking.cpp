@@ -1,0 +1,175 @@
+#include "tracking/video_tracking.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+#include "core/log.hpp"
+#include "tracking/body_ordering.hpp"
+
+namespace scincus::tracking {
+
+void validate(const VideoTrackingOptions& o) {
+  if (o.markers < 0 || o.markers > 1000) {
+    throw core::InputError("", "--markers", std::to_string(o.markers), "between 1 and 1000");
+  }
+  if (o.search_frames < 1) {
+    throw core::InputError("", "search_frames", std::to_string(o.search_frames), "at least 1");
+  }
+  validate(o.detection);
+  validate(o.linking);
+}
+
+VideoTrackingResult track_video(VideoReader& reader, const VideoTrackingOptions& options,
+                                const std::function<void(int)>& progress) {
+  validate(options);
+  const MarkerDetector detector(options.detection);
+  VideoTrackingResult result;
+  result.width = reader.width();
+  result.height = reader.height();
+  const double diameter = options.detection.marker_diameter_px;
+  const std::string source = reader.source().string();
+
+  int markers = options.markers;
+  int start = -1;
+  std::unique_ptr<Linker> linker;
+  std::vector<std::vector<Detection>> pending;  // detections of the frames searched so far
+  std::vector<std::vector<Detection>> rows;     // per frame from `start`, one entry per track
+  std::vector<std::vector<char>> found;         // per frame from `start`, per track
+  long unlinked = 0;
+
+  auto not_found = [&](std::size_t searched) {
+    std::size_t most = 0;
+    for (const auto& p : pending) most = std::max(most, p.size());
+    return core::InputError(source, "--markers", std::to_string(markers),
+                            fmt::format("at most {} markers of about {} px are visible in the "
+                                        "first {} frames",
+                                        most, core::format_value(diameter), searched));
+  };
+  auto begin_tracks = [&](int frame) {
+    std::vector<Detection> initial = pending[std::size_t(frame)];  // strongest first
+    initial.resize(std::size_t(markers));
+    std::vector<Eigen::Vector2d> points;
+    for (const auto& d : initial) points.emplace_back(d.x_px, d.y_px);
+    std::vector<Eigen::Vector2d> ordered;
+    std::vector<Detection> row;
+    for (int i : chain_order(points)) {
+      ordered.push_back(points[std::size_t(i)]);
+      row.push_back(initial[std::size_t(i)]);
+    }
+    const double gate = options.linking.gate_px > 0 ? options.linking.gate_px : diameter;
+    linker = std::make_unique<Linker>(ordered, frame, gate, options.linking);
+    start = frame;
+    rows.push_back(row);
+    found.emplace_back(std::size_t(markers), char(1));
+  };
+  auto link = [&](int frame, const std::vector<Detection>& detections) {
+    const auto a = linker->link(frame, detections);
+    std::vector<Detection> row(static_cast<std::size_t>(markers));
+    std::vector<char> present(std::size_t(markers), 0);
+    int claimed = 0;
+    for (int i = 0; i < markers; ++i) {
+      const int j = a[std::size_t(i)];
+      if (j < 0) continue;
+      row[std::size_t(i)] = detections[std::size_t(j)];
+      present[std::size_t(i)] = 1;
+      ++claimed;
+    }
+    unlinked += long(detections.size()) - claimed;
+    rows.push_back(std::move(row));
+    found.push_back(std::move(present));
+  };
+
+  cv::Mat frame;
+  int index = 0;
+  for (; reader.read(frame); ++index) {
+    if (progress) progress(index);
+    const PreparedFrame prepared = detector.prepare(frame);
+    if (start >= 0) {
+      link(index, detector.detect(prepared, 4 * markers + 16));
+      continue;
+    }
+    pending.push_back(detector.detect(prepared, markers > 0 ? 4 * markers + 16 : 0));
+    const int searched = int(pending.size());
+    if (markers > 0) {
+      if (int(pending.back().size()) >= markers) {
+        begin_tracks(searched - 1);
+      } else if (searched == options.search_frames) {
+        throw not_found(std::size_t(searched));
+      }
+      continue;
+    }
+    if (searched < options.search_frames) continue;
+    // markers = 0: the median count over the searched frames.
+    std::vector<int> counts;
+    for (const auto& p : pending) counts.push_back(int(p.size()));
+    std::nth_element(counts.begin(), counts.begin() + std::ptrdiff_t(counts.size() / 2),
+                     counts.end());
+    markers = counts[counts.size() / 2];
+    if (markers == 0) {
+      throw core::InputError(source, "markers", "none found",
+                             fmt::format("dark markers of about {} px in the first {} frames",
+                                         core::format_value(diameter), searched));
+    }
+    int first = 0;
+    while (int(pending[std::size_t(first)].size()) < markers) ++first;
+    begin_tracks(first);
+    for (int k = first + 1; k < searched; ++k) {
+      pending[std::size_t(k)].resize(
+          std::min(pending[std::size_t(k)].size(), std::size_t(4 * markers + 16)));
+      link(k, pending[std::size_t(k)]);
+    }
+  }
+  const int frames = index;
+  if (start < 0 && markers == 0 && !pending.empty()) {
+    // Fewer frames than search_frames: decide on the frames there are.
+    std::vector<int> counts;
+    for (const auto& p : pending) counts.push_back(int(p.size()));
+    std::sort(counts.begin(), counts.end());
+    markers = counts[counts.size() / 2];
+    if (markers > 0) {
+      int first = 0;
+      while (int(pending[std::size_t(first)].size()) < markers) ++first;
+      begin_tracks(first);
+      for (int k = first + 1; k < frames; ++k) link(k, pending[std::size_t(k)]);
+    }
+  }
+  if (start < 0) {
+    if (markers > 0) throw not_found(pending.size());
+    throw core::InputError(
+        source, "markers", "none found",
+        fmt::format("dark markers of about {} px", core::format_value(diameter)));
+  }
+  result.first_frame = start;
+  result.tracks.resize(frames, markers);
+  result.tracks.method = std::string(to_string(options.detection.method));
+  long present = 0;
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    const int k = start + int(r);
+    for (int i = 0; i < markers; ++i) {
+      if (!found[r][std::size_t(i)]) continue;
+      const Detection& d = rows[r][std::size_t(i)];
+      result.tracks.x_px(k, i) = d.x_px;
+      result.tracks.y_px(k, i) = d.y_px;
+      result.tracks.quality(k, i) = d.quality;
+      ++present;
+    }
+  }
+  result.detected_fraction = double(present) / (double(frames) * markers);
+  result.identity_breaks = linker->identity_breaks();
+  result.gaps_closed = linker->gaps_closed();
+  result.unlinked_per_frame = double(unlinked) / std::max(1, frames - start);
+  result.snout_known = order_snout_to_tail(result.tracks);
+  if (!result.snout_known) {
+    core::log().warn(
+        "{}: the markers barely move, so the snout end cannot be told from the motion; marker 0 "
+        "is the chain end found first",
+        source);
+  }
+  return result;
+}
+
+}  // namespace scincus::tracking

@@ -1,0 +1,52 @@
+#pragma once
+// x-ray video to marker tracks in pixels: detection and localization in every frame
+// (marker_detection.hpp), linking with identity (linking.hpp), snout-to-tail order
+// (body_ordering.hpp).
+//
+// Start: the first of the first search_frames frames that shows the requested number of markers
+// (or, with markers = 0, the median count over those frames) starts one track per marker, its
+// strongest detections, in chain order. Frames before it are missing. At the end, the columns are
+// flipped if the motion shows the snout at the other end.
+#include <functional>
+#include <string>
+
+#include "tracking/linking.hpp"
+#include "tracking/marker_detection.hpp"
+#include "tracking/pixel_tracks.hpp"
+#include "tracking/video_input.hpp"
+
+namespace scincus::tracking {
+
+struct VideoTrackingOptions {
+  int markers = 0;         // 0: as many as the first frames show
+  int search_frames = 10;  // frames searched for the initial markers
+  DetectionOptions detection;
+  LinkingOptions linking;
+
+  template <class V>
+  void visit(V& v) {
+    v("markers", markers, "markers to track (0 = as many as the first frames show)");
+    v("search_frames", search_frames, "frames searched for the initial markers");
+    detection.visit(v);
+    linking.visit(v);
+  }
+};
+
+void validate(const VideoTrackingOptions& options);
+
+struct VideoTrackingResult {
+  PixelTracks tracks;  // frames × markers, marker 0 the most snout-ward (see snout_known)
+  int width = 0, height = 0;
+  int first_frame = 0;              // frame the tracks started in
+  double detected_fraction = 0.0;   // present entries over frames × markers
+  int identity_breaks = 0;          // re-acquisitions after a gap longer than max_gap_frames
+  int gaps_closed = 0;              // shorter gaps bridged
+  double unlinked_per_frame = 0.0;  // detections no track claimed, mean per frame
+  bool snout_known = false;         // false: the motion was too small to tell the snout end
+};
+
+// Reads every frame of `reader`. progress (optional) is called with the frame index.
+VideoTrackingResult track_video(VideoReader& reader, const VideoTrackingOptions& options,
+                                const std::function<void(int)>& progress = {});
+
+}  // namespace scincus::tracking

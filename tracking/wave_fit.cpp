@@ -1,0 +1,830 @@
+#include "tracking/wave_fit.hpp"
+
+#include <fftw3.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <complex>
+#include <memory>
+#include <mutex>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include <ceres/ceres.h>
+#include <fmt/format.h>
+#include <Eigen/Dense>
+
+#include "core/error.hpp"
+#include "core/settings.hpp"
+#include "core/trial_file.hpp"
+#include "core/units.hpp"
+#include "tracking/wave_residual.hpp"
+
+namespace scincus::tracking {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+const double kNan = std::numeric_limits<double>::quiet_NaN();
+
+// One observation: marker m in frame i (index into the window), co-moving coordinates.
+struct Observation {
+  int frame;    // index into the window
+  int marker;   // index into the used markers
+  double t;     // time relative to the window's middle, s
+  double X, Y;  // co-moving frame: forward, left (m)
+};
+
+double median(std::vector<double> values) {
+  if (values.empty()) return kNan;
+  const auto middle = values.begin() + std::ptrdiff_t(values.size() / 2);
+  std::nth_element(values.begin(), middle, values.end());
+  return *middle;
+}
+
+// Robust σ of residuals: 1.4826 × median absolute deviation from zero.
+double mad_sigma(const std::vector<double>& residuals) {
+  std::vector<double> magnitudes(residuals.size());
+  for (std::size_t i = 0; i < residuals.size(); ++i) magnitudes[i] = std::abs(residuals[i]);
+  return 1.4826 * median(std::move(magnitudes));
+}
+
+// Mean motion from all markers at once: for each lab coordinate q ∈ {x, y},
+// q_m(t) = a_m + v_q t + Σ_h (b_hm cos 2πhft + c_hm sin 2πhft), fitted by least squares with each
+// marker's own offset and harmonics of f (the material points of an undulating body wobble along
+// the body at 2f and its harmonics, and a plain straight-line fit would alias that wobble into the
+// speed). With f = 0 it is a straight-line fit per marker with a common slope. Computed from each
+// marker's Gram matrix of [basis, t, x, y]: the common slope is Σ⟨t⊥, q⊥⟩ / Σ⟨t⊥, t⊥⟩, ⊥ the
+// complement of the marker's basis (Schur complements of the Gram matrix).
+struct Velocity {
+  double v = 0.0, se = kNan;
+};
+struct MeanMotion {
+  Velocity x, y;
+};
+MeanMotion pooled_velocity(const std::vector<std::vector<double>>& times,
+                           const std::vector<std::vector<double>>& x_values,
+                           const std::vector<std::vector<double>>& y_values, double f_hz,
+                           int harmonics) {
+  const int h_count = f_hz > 0.0 ? std::min(harmonics, 8) : 0;
+  const int nb = 1 + 2 * h_count;  // basis columns
+  const int nc = nb + 3;           // plus t, x, y
+  double tt = 0.0, tx = 0.0, ty = 0.0, xx = 0.0, yy = 0.0;
+  int n_total = 0, nuisance_total = 0;
+  constexpr int kMaxColumns = 1 + 2 * 8 + 3;
+  double row[kMaxColumns];
+  double lower[kMaxColumns * kMaxColumns];
+  for (std::size_t m = 0; m < times.size(); ++m) {
+    const auto& t = times[m];
+    const int n = int(t.size());
+    if (n < nb + 2) continue;
+    double x_mean = 0.0, y_mean = 0.0;
+    for (int i = 0; i < n; ++i) {
+      x_mean += x_values[m][std::size_t(i)];
+      y_mean += y_values[m][std::size_t(i)];
+    }
+    x_mean /= n;
+    y_mean /= n;
+    std::fill(lower, lower + nc * nc, 0.0);
+    for (int i = 0; i < n; ++i) {
+      row[0] = 1.0;
+      const double w = core::kTwoPi * f_hz * t[std::size_t(i)];
+      const double c1 = std::cos(w), s1 = std::sin(w);
+      double ch = 1.0, sh = 0.0;
+      for (int h = 1; h <= h_count; ++h) {  // angle addition: cos, sin of h w
+        const double cn = ch * c1 - sh * s1;
+        sh = sh * c1 + ch * s1;
+        ch = cn;
+        row[2 * h - 1] = ch;
+        row[2 * h] = sh;
+      }
+      row[nb] = t[std::size_t(i)];
+      row[nb + 1] = x_values[m][std::size_t(i)] - x_mean;
+      row[nb + 2] = y_values[m][std::size_t(i)] - y_mean;
+      for (int a = 0; a < nc; ++a) {
+        const double ra = row[a];
+        double* out = lower + a * nc;
+        for (int b = 0; b <= a; ++b) out[b] += ra * row[b];
+      }
+    }
+    Eigen::MatrixXd full(nc, nc);
+    for (int a = 0; a < nc; ++a)
+      for (int b = 0; b <= a; ++b) full(a, b) = full(b, a) = lower[a * nc + b];
+    const Eigen::MatrixXd bb = full.topLeftCorner(nb, nb);
+    const Eigen::MatrixXd bq = full.topRightCorner(nb, 3);
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(bb);
+    const Eigen::Matrix3d schur = full.bottomRightCorner(3, 3) - bq.transpose() * ldlt.solve(bq);
+    tt += schur(0, 0);
+    tx += schur(0, 1);
+    ty += schur(0, 2);
+    xx += schur(1, 1);
+    yy += schur(2, 2);
+    n_total += n;
+    nuisance_total += nb;
+  }
+  MeanMotion result;
+  if (!(tt > 0.0)) return result;
+  result.x.v = tx / tt;
+  result.y.v = ty / tt;
+  const int dof = n_total - nuisance_total - 1;
+  if (dof > 0) {
+    // Residual sums of squares after the common slope: ⟨q⊥, q⊥⟩ − v² ⟨t⊥, t⊥⟩.
+    result.x.se = std::sqrt(std::max(0.0, xx - result.x.v * tx) / dof / tt);
+    result.y.se = std::sqrt(std::max(0.0, yy - result.y.v * ty) / dof / tt);
+  }
+  return result;
+}
+
+std::mutex& fftw_planner_mutex() {
+  static std::mutex mutex;  // FFTW's planner is not thread-safe; execution is
+  return mutex;
+}
+
+// Peak of the summed power spectrum of the markers' lateral motion (Hann window, zero-padded),
+// refined by Gaussian (log-parabolic) interpolation. series: markers × frames, mean removed,
+// 0 where missing.
+double spectral_peak_hz(const std::vector<std::vector<double>>& series, int frames, double fps,
+                        double min_hz) {
+  int n_fft = 1;
+  while (n_fft < 4 * frames) n_fft *= 2;
+  const int bins = n_fft / 2 + 1;
+  const int howmany = int(series.size());
+  double* input = fftw_alloc_real(std::size_t(n_fft) * std::size_t(howmany));
+  fftw_complex* output = fftw_alloc_complex(std::size_t(bins) * std::size_t(howmany));
+  std::fill(input, input + std::size_t(n_fft) * std::size_t(howmany), 0.0);
+  for (int m = 0; m < howmany; ++m) {
+    for (int i = 0; i < frames; ++i) {
+      const double hann = 0.5 - 0.5 * std::cos(core::kTwoPi * (i + 0.5) / frames);
+      input[std::size_t(m) * std::size_t(n_fft) + std::size_t(i)] = hann * series[m][i];
+    }
+  }
+  fftw_plan plan;
+  {
+    std::lock_guard<std::mutex> lock(fftw_planner_mutex());
+    plan = fftw_plan_many_dft_r2c(1, &n_fft, howmany, input, nullptr, 1, n_fft, output, nullptr, 1,
+                                  bins, FFTW_ESTIMATE);
+  }
+  fftw_execute(plan);
+  std::vector<double> power(std::size_t(bins), 0.0);
+  for (int m = 0; m < howmany; ++m) {
+    for (int k = 0; k < bins; ++k) {
+      const fftw_complex& z = output[std::size_t(m) * std::size_t(bins) + std::size_t(k)];
+      power[std::size_t(k)] += z[0] * z[0] + z[1] * z[1];
+    }
+  }
+  {
+    std::lock_guard<std::mutex> lock(fftw_planner_mutex());
+    fftw_destroy_plan(plan);
+  }
+  fftw_free(input);
+  fftw_free(output);
+
+  const double df = fps / n_fft;
+  const int k_min = std::max(1, int(std::ceil(min_hz / df)));
+  int best = -1;
+  for (int k = k_min; k < bins; ++k) {
+    if (best < 0 || power[std::size_t(k)] > power[std::size_t(best)]) best = k;
+  }
+  if (best < 0 || !(power[std::size_t(best)] > 0.0)) return kNan;
+  double delta = 0.0;
+  if (best > 0 && best + 1 < bins) {
+    const double a = std::log(power[std::size_t(best - 1)] + 1e-300);
+    const double b = std::log(power[std::size_t(best)] + 1e-300);
+    const double c = std::log(power[std::size_t(best + 1)] + 1e-300);
+    const double denominator = a - 2.0 * b + c;
+    if (denominator < 0.0) delta = std::clamp(0.5 * (a - c) / denominator, -0.5, 0.5);
+  }
+  return (best + delta) * df;
+}
+
+struct Prepared {
+  std::vector<int> frames;      // track frame indices in the window
+  std::vector<int> markers;     // track marker indices used
+  std::vector<double> times_s;  // trial-clock time of each window frame
+  double t_mid = 0.0;
+  double duration_s = 0.0;
+  double fps = 0.0;
+};
+
+// Co-moving coordinates of every observation for a given heading and velocity.
+std::vector<Observation> co_moving(const core::MarkerTracks& tracks, const Prepared& w,
+                                   double heading, double vx_lab, double vy_lab,
+                                   Eigen::Vector2d origin) {
+  std::vector<Observation> observations;
+  const double c = std::cos(heading), s = std::sin(heading);
+  for (int i = 0; i < int(w.frames.size()); ++i) {
+    const int f = w.frames[std::size_t(i)];
+    const double t = w.times_s[std::size_t(i)] - w.t_mid;
+    for (int j = 0; j < int(w.markers.size()); ++j) {
+      const int m = w.markers[std::size_t(j)];
+      if (!tracks.present(f, m)) continue;
+      const double dx = tracks.x_m(f, m) - origin.x() - vx_lab * t;
+      const double dy = tracks.y_m(f, m) - origin.y() - vy_lab * t;
+      observations.push_back({i, j, t, c * dx + s * dy, -s * dx + c * dy});
+    }
+  }
+  return observations;
+}
+
+[[noreturn]] void refuse(const std::string& source, const std::string& field,
+                         const std::string& value, const std::string& why) {
+  throw core::SolveError(source, field, value, why);
+}
+
+}  // namespace
+
+std::string_view to_string(RobustLoss loss) {
+  switch (loss) {
+    case RobustLoss::none:
+      return "none";
+    case RobustLoss::huber:
+      return "huber";
+    case RobustLoss::cauchy:
+      return "cauchy";
+  }
+  return "unknown";
+}
+
+bool parse(std::string_view text, RobustLoss& loss) {
+  if (text == "none")
+    loss = RobustLoss::none;
+  else if (text == "huber")
+    loss = RobustLoss::huber;
+  else if (text == "cauchy")
+    loss = RobustLoss::cauchy;
+  else
+    return false;
+  return true;
+}
+
+std::string_view to_string(WaveFit::Termination termination) {
+  switch (termination) {
+    case WaveFit::Termination::converged:
+      return "converged";
+    case WaveFit::Termination::no_convergence:
+      return "no_convergence";
+    case WaveFit::Termination::poor_fit:
+      return "poor_fit";
+  }
+  return "unknown";
+}
+
+void WaveFitOptions::validate() const {
+  auto require = [](bool ok, const char* field, double value, const char* rule) {
+    if (!ok) throw core::InputError("", field, core::format_value(value), rule);
+  };
+  require(!std::isnan(start_s), "start_s", start_s, "must be a number");
+  require(end_s >= start_s, "end_s", end_s, "must be >= start_s");
+  require(loss_scale_sigma > 0.0 && std::isfinite(loss_scale_sigma), "loss_scale_sigma",
+          loss_scale_sigma, "must be finite and > 0");
+  require(function_tolerance > 0.0 && function_tolerance < 1.0, "function_tolerance",
+          function_tolerance, "must be in (0, 1)");
+  require(parameter_tolerance > 0.0 && parameter_tolerance < 1.0, "parameter_tolerance",
+          parameter_tolerance, "must be in (0, 1)");
+  require(max_iterations >= 1, "max_iterations", max_iterations, "must be >= 1");
+  require(min_cycles > 0.0, "min_cycles", min_cycles, "must be > 0");
+  require(min_wavelength_fraction > 0.0, "min_wavelength_fraction", min_wavelength_fraction,
+          "must be > 0");
+  require(max_nyquist_fraction > 0.0 && max_nyquist_fraction <= 1.0, "max_nyquist_fraction",
+          max_nyquist_fraction, "must be in (0, 1]");
+  require(min_r2 <= 1.0, "min_r2", min_r2, "must be <= 1");
+  require(min_markers >= 3, "min_markers", min_markers, "must be >= 3");
+  require(std::isnan(initial_f_hz) || initial_f_hz > 0.0, "initial_f_hz", initial_f_hz,
+          "must be > 0 (or NaN: from the FFT)");
+  require(std::isnan(initial_lambda_m) || initial_lambda_m > 0.0, "initial_lambda_m",
+          initial_lambda_m, "must be > 0 (or NaN: from the phase slope)");
+}
+
+WaveFit fit_wave(const core::MarkerTracks& tracks, const WaveFitOptions& options,
+                 const std::string& source) {
+  options.validate();
+  const auto guess_start = Clock::now();
+  WaveFit fit;
+  if (!(std::isfinite(tracks.fps) && tracks.fps > 0.0)) {
+    throw core::InputError(source, "fps", core::format_value(tracks.fps), "must be > 0");
+  }
+
+  // ---- the window and the markers with data ----
+  Prepared w;
+  w.fps = tracks.fps;
+  for (int f = 0; f < tracks.frames(); ++f) {
+    const double t = tracks.time_s(f);
+    if (t >= options.start_s - 1e-12 && t <= options.end_s + 1e-12) {
+      w.frames.push_back(f);
+      w.times_s.push_back(t);
+    }
+  }
+  if (w.frames.size() < 8) {
+    refuse(source, "frames", std::to_string(w.frames.size()),
+           fmt::format("wave fit needs at least 8 frames in the window [{}, {}] s", options.start_s,
+                       std::min(options.end_s, 1e30)));
+  }
+  for (int m = 0; m < tracks.markers(); ++m) {
+    int present = 0;
+    for (int f : w.frames) present += tracks.present(f, m);
+    if (present >= 8) w.markers.push_back(m);
+  }
+  if (int(w.markers.size()) < options.min_markers) {
+    refuse(source, "markers", std::to_string(w.markers.size()),
+           fmt::format("wave fit needs at least {} markers with 8 or more points in the window",
+                       options.min_markers));
+  }
+  w.t_mid = 0.5 * (w.times_s.front() + w.times_s.back());
+  w.duration_s = double(w.frames.size()) / w.fps;
+  const int frames = int(w.frames.size());
+  const int markers = int(w.markers.size());
+  const std::size_t n_frames = w.frames.size(), n_markers = w.markers.size();
+
+  // Per-marker time series in lab coordinates (present samples only).
+  std::vector<std::vector<double>> t_of(n_markers), x_of(n_markers), y_of(n_markers);
+  Eigen::Vector2d origin = Eigen::Vector2d::Zero();
+  int count = 0;
+  for (int j = 0; j < markers; ++j) {
+    const int m = w.markers[std::size_t(j)];
+    for (int i = 0; i < frames; ++i) {
+      const int f = w.frames[std::size_t(i)];
+      if (!tracks.present(f, m)) continue;
+      t_of[std::size_t(j)].push_back(w.times_s[std::size_t(i)] - w.t_mid);
+      x_of[std::size_t(j)].push_back(tracks.x_m(f, m));
+      y_of[std::size_t(j)].push_back(tracks.y_m(f, m));
+      origin += Eigen::Vector2d(tracks.x_m(f, m), tracks.y_m(f, m));
+      ++count;
+    }
+  }
+  origin /= double(count);
+
+  // Body axis: from the most tailward to the most snoutward marker's mean position.
+  auto mean_of = [](const std::vector<double>& v) {
+    return std::accumulate(v.begin(), v.end(), 0.0) / double(v.size());
+  };
+  const Eigen::Vector2d head(mean_of(x_of.front()), mean_of(y_of.front()));
+  const Eigen::Vector2d tail(mean_of(x_of.back()), mean_of(y_of.back()));
+  Eigen::Vector2d body_axis = head - tail;
+  const double body_span = body_axis.norm();
+  if (!(body_span > 0.0)) {
+    refuse(source, "markers", "coincident", "the markers' mean positions do not span a body");
+  }
+  body_axis /= body_span;
+
+  // Heading and forward speed from the mean motion, first as straight lines (f unknown yet).
+  auto heading_from = [&](double f_hz, Velocity* vx, Velocity* vy) {
+    const MeanMotion motion = pooled_velocity(t_of, x_of, y_of, f_hz, 4);
+    *vx = motion.x;
+    *vy = motion.y;
+  };
+  Velocity vx_lab, vy_lab;
+  heading_from(0.0, &vx_lab, &vy_lab);
+  auto choose_heading = [&](const Velocity& vx, const Velocity& vy) {
+    const Eigen::Vector2d v(vx.v, vy.v);
+    // A body that barely moves (less than a tenth of its span over the window) or moves tail
+    // first has no useful direction of travel: the body axis serves instead.
+    if (v.norm() * w.duration_s < 0.1 * body_span || v.dot(body_axis) <= 0.0) {
+      return std::atan2(body_axis.y(), body_axis.x());
+    }
+    return std::atan2(v.y(), v.x());
+  };
+  double heading = choose_heading(vx_lab, vy_lab);
+
+  // Lateral series for the FFT (mean removed, 0 where missing).
+  auto lateral_series = [&](const std::vector<Observation>& observations,
+                            std::vector<double>* mean_X) {
+    std::vector<std::vector<double>> series(n_markers, std::vector<double>(n_frames, 0.0));
+    std::vector<double> sum_Y(n_markers, 0.0), sum_X(n_markers, 0.0);
+    std::vector<int> n(n_markers, 0);
+    for (const auto& o : observations) {
+      sum_Y[std::size_t(o.marker)] += o.Y;
+      sum_X[std::size_t(o.marker)] += o.X;
+      ++n[std::size_t(o.marker)];
+    }
+    for (const auto& o : observations) {
+      series[std::size_t(o.marker)][std::size_t(o.frame)] =
+          o.Y - sum_Y[std::size_t(o.marker)] / n[std::size_t(o.marker)];
+    }
+    if (mean_X) {
+      mean_X->resize(n_markers);
+      for (int j = 0; j < markers; ++j)
+        (*mean_X)[std::size_t(j)] = sum_X[std::size_t(j)] / n[std::size_t(j)];
+    }
+    return series;
+  };
+
+  const double nyquist = 0.5 * w.fps;
+  auto observations = co_moving(tracks, w, heading, vx_lab.v, vy_lab.v, origin);
+  double f0 = options.initial_f_hz;
+  if (std::isnan(f0)) {
+    f0 = spectral_peak_hz(lateral_series(observations, nullptr), frames, w.fps, 0.5 / w.duration_s);
+  }
+  if (!std::isfinite(f0)) {
+    refuse(source, "f", "no lateral motion", "the markers do not undulate; f is not determined");
+  }
+  // With f known, the forward speed free of the markers' periodic wobble along the body.
+  heading_from(f0, &vx_lab, &vy_lab);
+  heading = choose_heading(vx_lab, vy_lab);
+  observations = co_moving(tracks, w, heading, vx_lab.v, vy_lab.v, origin);
+
+  if (f0 * w.duration_s < options.min_cycles) {
+    refuse(source, "f", fmt::format("{:.4g} Hz", f0),
+           fmt::format("{:.3g} cycles in {:.4g} s of data; at least {} are needed to determine f",
+                       f0 * w.duration_s, w.duration_s, options.min_cycles));
+  }
+  if (f0 > options.max_nyquist_fraction * nyquist) {
+    refuse(source, "f", fmt::format("{:.4g} Hz", f0),
+           fmt::format("at or above {} of the Nyquist frequency {:.4g} Hz: the frame rate is too "
+                       "low to determine f",
+                       options.max_nyquist_fraction, nyquist));
+  }
+
+  // Phase of each marker's lateral motion at f0 against its mean forward position: the slope is
+  // the wavenumber (Y = A sin(kX + ωt + φ) has phase kX + φ − π/2 in e^{iωt}).
+  std::vector<double> mean_X;
+  const auto series = lateral_series(observations, &mean_X);
+  std::vector<std::complex<double>> phasor(n_markers, 0.0);
+  for (const auto& o : observations) {
+    const double w_t = core::kTwoPi * f0 * o.t;
+    phasor[std::size_t(o.marker)] +=
+        series[std::size_t(o.marker)][std::size_t(o.frame)] * std::polar(1.0, -w_t);
+  }
+  std::vector<int> order(n_markers);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return mean_X[std::size_t(a)] < mean_X[std::size_t(b)]; });
+  std::vector<double> phase(n_markers), weight(n_markers);
+  double previous = 0.0;
+  for (std::size_t r = 0; r < order.size(); ++r) {
+    const auto z = phasor[std::size_t(order[r])];
+    double angle = std::arg(z);
+    if (r > 0) angle += core::kTwoPi * std::round((previous - angle) / core::kTwoPi);
+    phase[r] = angle;
+    weight[r] = std::abs(z);
+    previous = angle;
+  }
+  double sw = 0, sx = 0, sp = 0, sxx = 0, sxp = 0;
+  for (std::size_t r = 0; r < order.size(); ++r) {
+    const double x = mean_X[std::size_t(order[r])];
+    sw += weight[r];
+    sx += weight[r] * x;
+    sp += weight[r] * phase[r];
+    sxx += weight[r] * x * x;
+    sxp += weight[r] * x * phase[r];
+  }
+  const double slope = (sw * sxp - sx * sp) / (sw * sxx - sx * sx);
+  const double intercept = (sp - slope * sx) / sw;
+  double lambda0 = options.initial_lambda_m;
+  if (std::isnan(lambda0)) lambda0 = core::kTwoPi / std::abs(slope);
+  // A negative slope means the wave runs snoutward in the co-moving frame: f < 0 with λ > 0.
+  const double direction = slope < 0.0 ? -1.0 : 1.0;
+  const double f_signed = direction * f0;
+  const double x_span = *std::max_element(mean_X.begin(), mean_X.end()) -
+                        *std::min_element(mean_X.begin(), mean_X.end());
+  if (!std::isfinite(lambda0) || x_span < options.min_wavelength_fraction * lambda0) {
+    refuse(source, "lambda", fmt::format("{:.4g} m", lambda0),
+           fmt::format("the markers span {:.3g} of a wavelength; at least {:.3g} is needed to "
+                       "determine it",
+                       x_span / lambda0, options.min_wavelength_fraction));
+  }
+  double sum_sq = 0.0;
+  for (const auto& row : series)
+    for (double y : row) sum_sq += y * y;
+  const double amplitude0 = std::sqrt(2.0 * sum_sq / double(observations.size()));
+  fit.initial_f_hz = f_signed;
+  fit.initial_lambda_m = lambda0;
+  fit.initial_amplitude_m = amplitude0;
+
+  // ---- the Ceres fit ----
+  // sin(−u) = −sin(u): a snoutward wave flips the signs of A, f and φ together.
+  double parameters[4] = {direction * amplitude0, lambda0, f_signed,
+                          direction * (intercept + 0.5 * core::kPi)};
+  std::vector<double> offsets(n_frames, 0.0);
+  // Centre the forward coordinate: φ then refers to the body's middle, which decorrelates it
+  // from λ.
+  {
+    double X_mean = 0.0;
+    for (const auto& o : observations) X_mean += o.X;
+    X_mean /= double(observations.size());
+    for (auto& o : observations) o.X -= X_mean;
+    parameters[3] += core::kTwoPi * X_mean / lambda0;
+  }
+  auto residual_at = [&](const Observation& o) {
+    const double u = core::kTwoPi * (o.X / parameters[1] + parameters[2] * o.t) + parameters[3];
+    return parameters[0] * std::sin(u) +
+           (options.per_frame_offset ? offsets[std::size_t(o.frame)] : 0.0) - o.Y;
+  };
+  auto residuals_now = [&] {
+    std::vector<double> r(observations.size());
+    for (std::size_t i = 0; i < observations.size(); ++i) r[i] = residual_at(observations[i]);
+    return r;
+  };
+  {
+    // With λ and f from the spectrum, A, φ and the offsets enter linearly:
+    // A sin(u0 + φ) + c_t = a sin u0 + b cos u0 + c_t with a = A cos φ, b = A sin φ. Their exact
+    // least-squares values (offsets eliminated frame by frame) start the solve near the minimum,
+    // so the noise estimate below is close to the real one and Ceres needs few iterations.
+    std::vector<double> sum_s(n_frames, 0.0), sum_c(n_frames, 0.0), sum_y(n_frames, 0.0);
+    std::vector<int> n(n_frames, 0);
+    std::vector<double> sines(observations.size()), cosines(observations.size());
+    for (std::size_t i = 0; i < observations.size(); ++i) {
+      const auto& o = observations[i];
+      const double u = core::kTwoPi * (o.X / parameters[1] + parameters[2] * o.t);
+      sines[i] = std::sin(u);
+      cosines[i] = std::cos(u);
+      if (options.per_frame_offset) {
+        sum_s[std::size_t(o.frame)] += sines[i];
+        sum_c[std::size_t(o.frame)] += cosines[i];
+        sum_y[std::size_t(o.frame)] += o.Y;
+        ++n[std::size_t(o.frame)];
+      }
+    }
+    double ss = 0, sc = 0, cc = 0, sy = 0, cy = 0;
+    for (std::size_t i = 0; i < observations.size(); ++i) {
+      const auto& o = observations[i];
+      double si = sines[i], ci = cosines[i], yi = o.Y;
+      if (options.per_frame_offset) {
+        const double count_f = n[std::size_t(o.frame)];
+        si -= sum_s[std::size_t(o.frame)] / count_f;
+        ci -= sum_c[std::size_t(o.frame)] / count_f;
+        yi -= sum_y[std::size_t(o.frame)] / count_f;
+      }
+      ss += si * si;
+      sc += si * ci;
+      cc += ci * ci;
+      sy += si * yi;
+      cy += ci * yi;
+    }
+    const double det = ss * cc - sc * sc;
+    if (det > 0.0) {
+      const double a = (cc * sy - sc * cy) / det, b = (ss * cy - sc * sy) / det;
+      parameters[0] = std::hypot(a, b);
+      parameters[3] = std::atan2(b, a);
+      if (options.per_frame_offset) {
+        for (std::size_t i = 0; i < n_frames; ++i) {
+          if (n[i] > 0) offsets[i] = (sum_y[i] - a * sum_s[i] - b * sum_c[i]) / n[i];
+        }
+      }
+    }
+  }
+  double sigma = std::max(mad_sigma(residuals_now()), 1e-12 * std::abs(amplitude0) + 1e-300);
+  fit.guess_s = seconds_since(guess_start);
+
+  const auto solve_start = Clock::now();
+  ceres::Problem problem;
+  auto make_loss = [&](double scale) -> ceres::LossFunction* {
+    switch (options.loss) {
+      case RobustLoss::none:
+        return nullptr;
+      case RobustLoss::huber:
+        return new ceres::HuberLoss(scale);
+      case RobustLoss::cauchy:
+        return new ceres::CauchyLoss(scale);
+    }
+    return nullptr;
+  };
+  ceres::LossFunctionWrapper loss(make_loss(options.loss_scale_sigma * sigma),
+                                  ceres::TAKE_OWNERSHIP);
+  const ceres::LossFunction* loss_used = options.loss == RobustLoss::none ? nullptr : &loss;
+  {
+    // One residual block per frame (observations are in frame order).
+    std::size_t i = 0;
+    while (i < observations.size()) {
+      const int frame = observations[i].frame;
+      std::vector<double> X, Y;
+      const double t = observations[i].t;
+      for (; i < observations.size() && observations[i].frame == frame; ++i) {
+        X.push_back(observations[i].X);
+        Y.push_back(observations[i].Y);
+      }
+      auto* cost =
+          new FrameWaveResidual(t, std::move(X), std::move(Y), options.per_frame_offset, loss_used);
+      if (options.per_frame_offset) {
+        problem.AddResidualBlock(cost, nullptr, parameters, &offsets[std::size_t(frame)]);
+      } else {
+        problem.AddResidualBlock(cost, nullptr, parameters);
+      }
+    }
+  }
+  ceres::Solver::Options solver;
+  solver.logging_type = ceres::SILENT;
+  solver.minimizer_progress_to_stdout = false;
+  solver.num_threads = 1;
+  solver.max_num_iterations = options.max_iterations;
+  solver.function_tolerance = options.function_tolerance;
+  solver.parameter_tolerance = options.parameter_tolerance;
+  solver.gradient_tolerance = 1e-14;
+  if (options.per_frame_offset) {
+    solver.linear_solver_type = ceres::DENSE_SCHUR;
+    auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+    for (auto& c : offsets) {
+      if (problem.HasParameterBlock(&c)) ordering->AddElementToGroup(&c, 0);
+    }
+    ordering->AddElementToGroup(parameters, 1);
+    solver.linear_solver_ordering = ordering;
+  } else {
+    solver.linear_solver_type = ceres::DENSE_QR;
+  }
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver, &problem, &summary);
+  int iterations = int(summary.iterations.size());
+  bool usable = summary.IsSolutionUsable();
+  if (usable && options.loss != RobustLoss::none) {
+    // The noise estimate at the initial guess includes the guess's misfit; re-estimate it at the
+    // solution and polish once when it changed much, so the loss scale tracks the real noise.
+    const double sigma_fit = mad_sigma(residuals_now());
+    if (sigma_fit > 0.0 && (sigma_fit < 0.5 * sigma || sigma_fit > 2.0 * sigma)) {
+      sigma = sigma_fit;
+      loss.Reset(make_loss(options.loss_scale_sigma * sigma), ceres::TAKE_OWNERSHIP);
+      ceres::Solve(solver, &problem, &summary);
+      iterations += int(summary.iterations.size());
+      usable = summary.IsSolutionUsable();
+    }
+  }
+  fit.solve_s = seconds_since(solve_start);
+  fit.iterations = iterations;
+
+  // Canonical signs: A > 0, λ > 0.
+  if (parameters[1] < 0.0) {
+    parameters[1] = -parameters[1];
+    parameters[2] = -parameters[2];
+    parameters[3] = -parameters[3];
+    parameters[0] = -parameters[0];
+  }
+  if (parameters[0] < 0.0) {
+    parameters[0] = -parameters[0];
+    parameters[3] += core::kPi;
+  }
+  parameters[3] = std::remainder(parameters[3], core::kTwoPi);
+
+  const double A = parameters[0], lambda = parameters[1], f = parameters[2];
+  fit.phase_rad = parameters[3];
+  fit.heading_rad = heading;
+  fit.observations = int(observations.size());
+  fit.times_s = w.times_s;
+
+  // ---- R², overall and per frame (per-frame mean as the baseline) ----
+  const auto r = residuals_now();
+  std::vector<double> frame_sum(n_frames, 0.0), frame_ss_res(n_frames, 0.0),
+      frame_ss_tot(n_frames, 0.0);
+  std::vector<int> frame_n(n_frames, 0);
+  for (const auto& o : observations) {
+    frame_sum[std::size_t(o.frame)] += o.Y;
+    ++frame_n[std::size_t(o.frame)];
+  }
+  double ss_res = 0.0, ss_tot = 0.0;
+  for (std::size_t i = 0; i < observations.size(); ++i) {
+    const auto& o = observations[i];
+    const double mean = frame_sum[std::size_t(o.frame)] / frame_n[std::size_t(o.frame)];
+    frame_ss_res[std::size_t(o.frame)] += r[i] * r[i];
+    frame_ss_tot[std::size_t(o.frame)] += (o.Y - mean) * (o.Y - mean);
+  }
+  fit.r2_per_frame.assign(n_frames, kNan);
+  for (int i = 0; i < frames; ++i) {
+    ss_res += frame_ss_res[std::size_t(i)];
+    ss_tot += frame_ss_tot[std::size_t(i)];
+    if (frame_n[std::size_t(i)] >= 3 && frame_ss_tot[std::size_t(i)] > 0.0) {
+      fit.r2_per_frame[std::size_t(i)] =
+          1.0 - frame_ss_res[std::size_t(i)] / frame_ss_tot[std::size_t(i)];
+    }
+  }
+  const double r2 = ss_tot > 0.0 ? 1.0 - ss_res / ss_tot : kNan;
+  fit.noise_sigma_m = mad_sigma(r);
+  {
+    double inlying = 0.0;
+    int n_in = 0;
+    for (double value : r) {
+      if (std::abs(value) <= options.loss_scale_sigma * fit.noise_sigma_m) {
+        inlying += value * value;
+        ++n_in;
+      }
+    }
+    fit.residual_rms_m = n_in ? std::sqrt(inlying / n_in) : kNan;
+  }
+
+  // ---- refusals on the fitted values ----
+  if (usable && std::isfinite(f) && std::isfinite(lambda)) {
+    if (std::abs(f) * w.duration_s < options.min_cycles) {
+      refuse(source, "f", fmt::format("{:.4g} Hz", f),
+             fmt::format("{:.3g} cycles in {:.4g} s of data; at least {} are needed to determine f",
+                         std::abs(f) * w.duration_s, w.duration_s, options.min_cycles));
+    }
+    if (std::abs(f) > options.max_nyquist_fraction * nyquist) {
+      refuse(source, "f", fmt::format("{:.4g} Hz", f),
+             fmt::format("at or above {} of the Nyquist frequency {:.4g} Hz",
+                         options.max_nyquist_fraction, nyquist));
+    }
+    if (x_span < options.min_wavelength_fraction * lambda) {
+      refuse(source, "lambda", fmt::format("{:.4g} m", lambda),
+             fmt::format("the markers span {:.3g} of the fitted wavelength; at least {:.3g} is "
+                         "needed to determine it",
+                         x_span / lambda, options.min_wavelength_fraction));
+    }
+  }
+
+  // ---- standard errors ----
+  Eigen::Matrix4d covariance = Eigen::Matrix4d::Constant(kNan);
+  const auto covariance_start = Clock::now();
+  std::string se_note;
+  const int dof = fit.observations - 4 - (options.per_frame_offset ? frames : 0);
+  if (!options.standard_errors) {
+    se_note = "standard errors not requested";
+  } else if (!usable) {
+    se_note = "no standard errors: the solve failed";
+  } else if (dof <= 0) {
+    se_note = "no standard errors: no residual degrees of freedom";
+  } else {
+    ceres::Covariance::Options covariance_options;
+    covariance_options.num_threads = 1;
+    covariance_options.algorithm_type = ceres::SPARSE_QR;
+    ceres::Covariance estimator(covariance_options);
+    std::vector<std::pair<const double*, const double*>> blocks = {{parameters, parameters}};
+    if (estimator.Compute(blocks, &problem)) {
+      double values[16];
+      estimator.GetCovarianceBlock(parameters, parameters, values);
+      // Ceres returns (JᵀJ)⁻¹ for unit-variance residuals; scale by the residual variance.
+      const double variance = 2.0 * summary.final_cost / dof;
+      covariance = Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(values) * variance;
+      fit.standard_errors_ok = covariance.allFinite() && (covariance.diagonal().array() >= 0).all();
+      if (!fit.standard_errors_ok) se_note = "no standard errors: the covariance is not finite";
+    } else {
+      se_note =
+          "no standard errors: the Jacobian is rank deficient (a parameter is not determined)";
+    }
+  }
+  if (!fit.standard_errors_ok) covariance = Eigen::Matrix4d::Constant(kNan);
+  fit.covariance_s = seconds_since(covariance_start);
+
+  // ---- derived quantities (delta method) ----
+  // The forward speed is re-estimated with the fitted f, which removes the wobble at its
+  // harmonics exactly.
+  Velocity vx_final, vy_final;
+  heading_from(std::abs(f), &vx_final, &vy_final);
+  const double c = std::cos(heading), s = std::sin(heading);
+  const double v_x = c * vx_final.v + s * vy_final.v;
+  const double v_x_se = std::hypot(c * vx_final.se, s * vy_final.se);
+  const double v_w = lambda * f;
+  const double rel_l = std::sqrt(covariance(1, 1)) / lambda;
+  const double rel_f = std::sqrt(covariance(2, 2)) / std::abs(f);
+  const double rel_lf = covariance(1, 2) / (lambda * f);
+  const double rel_vw = std::sqrt(std::max(0.0, rel_l * rel_l + rel_f * rel_f + 2.0 * rel_lf));
+  const double eta = v_x / v_w;
+  const double rel_vx = v_x_se / std::abs(v_x);
+  auto& wave = fit.wave;
+  wave.amplitude_m = {A, std::sqrt(covariance(0, 0))};
+  wave.lambda_m = {lambda, std::sqrt(covariance(1, 1))};
+  wave.f_hz = {f, std::sqrt(covariance(2, 2))};
+  wave.v_w_m_s = {v_w, std::abs(v_w) * rel_vw};
+  wave.v_x_m_s = {v_x, fit.standard_errors_ok ? v_x_se : kNan};
+  // v_x's error is independent of the lateral fit's (different coordinates of the data).
+  wave.eta = {eta, std::abs(eta) * std::sqrt(rel_vw * rel_vw + rel_vx * rel_vx)};
+  const double rel_a = std::sqrt(covariance(0, 0)) / A;
+  const double rel_al = covariance(0, 1) / (A * lambda);
+  wave.a_over_lambda = {
+      A / lambda,
+      (A / lambda) * std::sqrt(std::max(0.0, rel_a * rel_a + rel_l * rel_l - 2.0 * rel_al))};
+  wave.r2 = r2;
+  wave.frames = frames;
+  wave.markers = markers;
+
+  // ---- termination ----
+  const bool finite = std::isfinite(A) && std::isfinite(lambda) && std::isfinite(f) &&
+                      std::isfinite(v_x) && std::isfinite(r2);
+  if (!usable || !finite) {
+    fit.termination = WaveFit::Termination::no_convergence;
+    fit.message = fmt::format("wave fit did not converge: {}", summary.message);
+  } else if (summary.termination_type == ceres::NO_CONVERGENCE) {
+    fit.termination = WaveFit::Termination::no_convergence;
+    fit.message = fmt::format(
+        "wave fit stopped after {} iterations without converging "
+        "(max_iterations); R^2 = {:.4f}",
+        iterations, r2);
+  } else if (!(r2 >= options.min_r2)) {
+    fit.termination = WaveFit::Termination::poor_fit;
+    fit.message = fmt::format(
+        "wave fit converged to a poor fit: R^2 = {:.4f} < min_r2 = {} (a local minimum from a bad "
+        "initial guess, or markers that do not follow a travelling sine wave)",
+        r2, options.min_r2);
+  } else {
+    fit.termination = WaveFit::Termination::converged;
+    fit.message = fmt::format("converged in {} iterations; R^2 = {:.4f}", iterations, r2);
+  }
+  if (f < 0.0) fit.message += "; the wave travels snoutward (f < 0)";
+  if (!se_note.empty()) fit.message += "; " + se_note;
+  return fit;
+}
+
+void write_wave_fit(core::Hdf5File& file, const WaveFit& fit, const WaveFitOptions& options) {
+  core::write_wave(file, fit.wave);
+  const std::string group = core::trial_paths::kKinematics;
+  file.write_attribute(group, "termination", std::string(to_string(fit.termination)));
+  file.write_attribute(group, "message", fit.message);
+  file.write_attribute(group, "heading_rad", fit.heading_rad);
+  file.write_attribute(group, "phase_rad", fit.phase_rad);
+  file.write_attribute(group, "standard_errors_ok", std::int64_t(fit.standard_errors_ok));
+  core::write_vector(file, group + "/r2_per_frame", fit.r2_per_frame, "1");
+  core::write_vector(file, group + "/r2_times_s", fit.times_s, "s");
+  core::write_settings(file, group + "/wave_fit_settings", options);
+}
+
+}  // namespace scincus::tracking
