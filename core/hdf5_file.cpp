@@ -6,6 +6,7 @@
 #include <system_error>
 
 #include "core/error.hpp"
+#include "core/hdf5_handle.hpp"
 #include "core/version.hpp"
 
 namespace scincus::core {
@@ -16,21 +17,7 @@ std::string& command_line_storage() {
   return line;
 }
 
-// Closes an HDF5 identifier of any kind when it leaves scope.
-class Handle {
- public:
-  explicit Handle(hid_t id = -1) : id_(id) {}
-  ~Handle() {
-    if (id_ >= 0) H5Idec_ref(id_);
-  }
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
-  hid_t get() const { return id_; }
-  bool valid() const { return id_ >= 0; }
-
- private:
-  hid_t id_;
-};
+using Handle = Hdf5Handle;
 
 void silence_hdf5_errors() {
   // The library's own error stack printer writes pages to stderr; our messages name the problem.

@@ -11,24 +11,12 @@
 
 #include "core/error.hpp"
 #include "core/hdf5_file.hpp"
+#include "core/hdf5_handle.hpp"
 
 namespace scincus::tracking {
 namespace {
 
-class Handle {  // decrements the HDF5 reference count of an identifier on scope exit
- public:
-  explicit Handle(hid_t id = -1) : id_(id) {}
-  ~Handle() {
-    if (id_ >= 0) H5Idec_ref(id_);
-  }
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
-  hid_t get() const { return id_; }
-  bool valid() const { return id_ >= 0; }
-
- private:
-  hid_t id_;
-};
+using Handle = core::Hdf5Handle;
 
 // ---- a minimal unpickler: lists and tuples of ints, strings and None -------------------------
 // PyTables stores Python objects in attributes as pickles; pandas' `non_index_axes` is
