@@ -20,7 +20,7 @@ endfunction()
 
 # scincus_add_test(<name> [NO_EXECUTABLE] SOURCES ... DEPENDS ...): a GoogleTest executable
 # registered with CTest. Suites run the scincus executable unless marked NO_EXECUTABLE, which lets
-# a library suite build without every module (the sanitizer job builds core_tests alone).
+# a library suite build without every module (e.g. SCINCUS_TARGETS=core_tests scripts/build.sh).
 function(scincus_add_test name)
   cmake_parse_arguments(ARG "NO_EXECUTABLE" "" "SOURCES;DEPENDS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})

@@ -25,6 +25,7 @@ command -v ninja >/dev/null 2>&1 && generator=(-G Ninja)
 if command -v ccache >/dev/null 2>&1; then
   options+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
   export CCACHE_BASEDIR="$PWD"
+  export CCACHE_NOHASHDIR=1  # -g builds too: the build folder's path does not enter the hash
 fi
 if [ ! -f "$build_dir/CMakeCache.txt" ]; then
   cmake -S . -B "$build_dir" "${generator[@]}" "${options[@]}" >/dev/null

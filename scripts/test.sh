@@ -1,10 +1,8 @@
 #!/usr/bin/env bash
 # The whole test suite from nothing: installs the Debian packages, builds, runs every test.
-# Usage: scripts/test.sh [--sanitize | --sanitize-core]
-#   (none)           Release build in build/, every suite through CTest
-#   --sanitize       ASan + UBSan build in build-asan/, every suite through CTest
-#   --sanitize-core  ASan + UBSan build of the foundation's library suite only (what CI runs until
-#                    the engines' suites are verified clean under the sanitizers)
+# Usage: scripts/test.sh [--sanitize]
+#   (none)      Release build in build/, every suite through CTest
+#   --sanitize  ASan + UBSan (leak detection on) build in build-asan/, every suite through CTest
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -19,8 +17,5 @@ case "$mode" in
   --sanitize)
     scripts/build.sh --sanitize
     ctest --test-dir build-asan --output-on-failure --parallel "$(nproc)" --timeout 1800 ;;
-  --sanitize-core)
-    SCINCUS_TARGETS=core_tests scripts/build.sh --sanitize
-    build-asan/tests/core/core_tests ;;
   *) echo "test.sh: unknown option '$mode'" >&2; exit 2 ;;
 esac
