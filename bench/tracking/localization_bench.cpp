@@ -128,7 +128,7 @@ Accuracy measure(double cnr, DetectionOptions options, int frames) {
     extra += long(detections.size()) - hits;
   }
   Accuracy a;
-  a.rms = std::sqrt(sum2 / std::max(1L, matched));
+  a.rms = std::sqrt(sum2 / double(std::max(1L, matched)));
   a.crlb = std::sqrt(crlb2 / double(total));
   a.found = double(matched) / double(total);
   a.false_per_frame = double(extra) / frames;
@@ -227,7 +227,7 @@ void reference_trial() {
     }
     fmt::print("| {} | {:.4f} | {} | {} | {:.3f} | {:.2f} |\n", to_string(method),
                result.detected_fraction, swaps, result.identity_breaks,
-               std::sqrt(sum2 / std::max(1L, count)), track_s);
+               std::sqrt(sum2 / double(std::max(1L, count))), track_s);
   }
 }
 

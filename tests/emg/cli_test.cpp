@@ -16,9 +16,7 @@ using scincus::testing::read_file;
 using scincus::testing::run_scincus;
 using scincus::testing::TempDir;
 
-std::string q(const std::filesystem::path& p) {
-  return "'" + p.string() + "'";
-}
+std::string q(const std::filesystem::path& p) { return scincus::testing::quoted(p); }
 
 // DISABLED: onsets of two synthetic bursts miss the 3 ms bound through the CLI at 4 kHz/4 s; see
 // the emg report (edge/rest handling to investigate). Not a silent skip.

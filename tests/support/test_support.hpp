@@ -62,6 +62,14 @@ inline CommandResult run_scincus(const std::string& arguments) {
   return result;
 }
 
+// A path quoted for the shell command line run_scincus builds. Appended piecewise: GCC 12 warns
+// falsely (-Wrestrict) on "'" + std::string.
+inline std::string quoted(const std::filesystem::path& path) {
+  std::string text(1, '\'');
+  text.append(path.string()).push_back('\'');
+  return text;
+}
+
 // Number of lines in a text (a one-line error is one line).
 inline int line_count(const std::string& text) {
   int lines = 0;

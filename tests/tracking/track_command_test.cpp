@@ -21,9 +21,7 @@ using scincus::testing::line_count;
 using scincus::testing::run_scincus;
 using scincus::testing::TempDir;
 
-std::string quoted(const std::filesystem::path& path) {
-  return "'" + path.string() + "'";
-}
+using scincus::testing::quoted;
 
 // One small synthetic trial shared by the tests of this file (rendered once).
 class TrackCommand : public ::testing::Test {
