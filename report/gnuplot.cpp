@@ -99,6 +99,8 @@ void panel_script(std::ostringstream& gp, const Panel& panel, const std::string&
   if (second) {
     gp << "  set y2label " << quoted(panel.y2_label) << "\n  set ytics nomirror\n  set y2tics\n";
   }
+  if (panel.log_x) gp << "  set logscale x\n  set format x '%g'\n";
+  if (panel.log_y) gp << "  set logscale y\n  set format y '%g'\n";
   if (panel.x_range) {
     gp << "  set xrange [" << number(panel.x_range->first) << ":" << number(panel.x_range->second)
        << "]\n";

@@ -40,6 +40,7 @@ struct Panel {
   std::optional<std::pair<double, double>> x_range, y_range;
   std::vector<std::string> notes;  // lines of small text in the panel's corner
   bool key = true;
+  bool log_x = false, log_y = false;  // logarithmic axes (non-positive values are not drawn)
 };
 
 // A space-time image of a field over (s, t).
