@@ -164,9 +164,13 @@ void run_emg(const EmgArguments& args) {
                            emg::to_string(read.format), recording.channel_count(), recording.fs_hz,
                            double(recording.sample_count()) / recording.fs_hz);
   for (const auto& c : analysis.channels) {
-    std::cout << fmt::format("  {}: {} bursts; rest {:.3f}-{:.3f} s{}, rest intensity {:.4g} {}\n",
-                             c.name, c.bursts.size(), c.rest_start_s, c.rest_end_s,
-                             c.rest_auto ? " (auto)" : "", c.rest_intensity, recording.units);
+    std::cout << fmt::format(
+        "  {}: {} bursts; rest {:.3f}-{:.3f} s{}, rest intensity {:.4g} {}{}\n", c.name,
+        c.bursts.size(), c.rest_start_s, c.rest_end_s, c.rest_auto ? " (auto)" : "",
+        c.rest_intensity, recording.units,
+        c.rejected_spikes > 0
+            ? fmt::format("; {} low-frequency spikes (ECG-like) not counted", c.rejected_spikes)
+            : std::string());
     for (const auto& b : c.bursts) {
       std::cout << fmt::format("    {:9.4f} - {:9.4f} s  intensity {:.4g}  x rest {:.3g}{}\n",
                                b.onset_s, b.offset_s, b.intensity, b.normalized_intensity,
@@ -200,7 +204,8 @@ void add_emg_command(CLI::App& app) {
   command->add_option("--band", args->band, "Band-pass LO:HI in Hz (default 20:450)");
   command->add_option("--order", args->order, "Band-pass Butterworth order, even (default 4)");
   command->add_option("--notch", args->notch_hz,
-                      "Mains frequency to notch, with harmonics (50 or 60)");
+                      "Mains frequency to notch (50 or 60), with its 2nd and 3rd harmonics "
+                      "(Q = 100; notch_harmonics, notch_q in --config)");
   command->add_option("--method", args->method, "threshold (default), double-threshold or tkeo");
   command->add_option("--envelope", args->envelope, "rectify (default), rms or hilbert");
   command->add_option("--envelope-hz", args->envelope_hz,

@@ -21,23 +21,40 @@ std::size_t samples_of(double ms, double fs_hz) {
   return std::size_t(std::max(0.0, std::round(ms * 1e-3 * fs_hz)));
 }
 
-Sos design_filter(double fs_hz, const BurstOptions& options) {
-  Sos sos = butterworth(FilterKind::bandpass, options.order, options.band_low_hz,
-                        options.band_high_hz, fs_hz, "--band");
+// The mains frequency and the harmonics the options notch.
+std::vector<double> notch_frequencies(double fs_hz, const BurstOptions& options) {
+  std::vector<double> result;
   if (options.notch_hz > 0) {
     const int max_multiple = options.notch_harmonics > 0 ? options.notch_harmonics + 1 : 1000;
     for (int k = 1; k <= max_multiple; ++k) {
       const double f = k * options.notch_hz;
       if (f >= 0.98 * fs_hz / 2.0) break;
       if (options.notch_harmonics == 0 && k > 1 && f > options.band_high_hz) break;
-      sos.sections.push_back(notch(f, options.notch_q, fs_hz));
+      result.push_back(f);
     }
+  }
+  return result;
+}
+
+Sos design_filter(double fs_hz, const BurstOptions& options) {
+  Sos sos = butterworth(FilterKind::bandpass, options.order, options.band_low_hz,
+                        options.band_high_hz, fs_hz, "--band");
+  for (double f : notch_frequencies(fs_hz, options)) {
+    sos.sections.push_back(notch(f, options.notch_q, fs_hz));
   }
   return sos;
 }
 
 struct RestWindow {
   std::size_t start = 0, end = 0;
+};
+
+// Record-sized scratch arrays, reused from channel to channel: on long records a fresh array per
+// channel and stage cost more in page faults than the arithmetic (60 s at 10 kHz: 3x the CPU time).
+struct Workspace {
+  std::vector<double> filtered, processed, fraction;
+  std::vector<unsigned char> hit;
+  std::vector<int> prefix;
 };
 
 RestWindow find_rest(const std::vector<double>& filtered, double fs_hz, double time_offset_s,
@@ -107,19 +124,21 @@ void mean_sd(const std::vector<double>& x, RestWindow rest, double& mean, double
   sd = std::sqrt(ss / std::max(1.0, count - 1.0));
 }
 
-std::vector<double> envelope_of(const std::vector<double>& x, double fs_hz,
-                                const BurstOptions& options) {
+void envelope_of(const std::vector<double>& x, double fs_hz, const BurstOptions& options,
+                 std::vector<double>& out) {
   switch (options.envelope) {
     case EnvelopeKind::rms:
-      return moving_rms(x, std::max(1, int(samples_of(options.rms_window_ms, fs_hz))));
-    case EnvelopeKind::hilbert: {
-      auto e = hilbert_envelope(x);
-      lowpass_in_place(e, fs_hz, options.envelope_hz);
-      return e;
-    }
+      out = moving_rms(x, std::max(1, int(samples_of(options.rms_window_ms, fs_hz))));
+      return;
+    case EnvelopeKind::hilbert:
+      out = hilbert_envelope(x);
+      lowpass_in_place(out, fs_hz, options.envelope_hz);
+      return;
     case EnvelopeKind::rectify:
     default:
-      return rectify_lowpass(x, fs_hz, options.envelope_hz);
+      out.resize(x.size());
+      for (std::size_t i = 0; i < x.size(); ++i) out[i] = std::abs(x[i]);
+      lowpass_in_place(out, fs_hz, options.envelope_hz);  // = rectify_lowpass, in the workspace
   }
 }
 
@@ -128,14 +147,17 @@ std::vector<double> envelope_of(const std::vector<double>& x, double fs_hz,
 // are hits. Onsets and offsets are then moved to the first (last) hit of a dense run of hits, so
 // the window's width does not bias them.
 std::vector<Interval> bonato_intervals(const std::vector<double>& x, double sigma2, double fs_hz,
-                                       const BurstOptions& options, double& zeta) {
+                                       const BurstOptions& options, double& zeta, Workspace& work) {
   const std::size_t n = x.size();
   zeta = -2.0 * std::log(options.bonato_p);
-  std::vector<unsigned char> hit(n, 0);
+  auto& hit = work.hit;
+  hit.assign(n, 0);
   for (std::size_t k = 1; k < n; ++k) {
     hit[k] = (x[k - 1] * x[k - 1] + x[k] * x[k]) > zeta * sigma2;
   }
-  std::vector<int> prefix(n + 1, 0);
+  auto& prefix = work.prefix;
+  prefix.resize(n + 1);
+  prefix[0] = 0;
   for (std::size_t k = 0; k < n; ++k) prefix[k + 1] = prefix[k] + hit[k];
   auto hits = [&](std::ptrdiff_t lo, std::ptrdiff_t hi) {  // in [lo, hi)
     lo = std::clamp<std::ptrdiff_t>(lo, 0, std::ptrdiff_t(n));
@@ -144,7 +166,8 @@ std::vector<Interval> bonato_intervals(const std::vector<double>& x, double sigm
   };
   const std::ptrdiff_t m =
       std::max<std::ptrdiff_t>(2, std::ptrdiff_t(samples_of(options.bonato_window_ms, fs_hz)));
-  std::vector<double> fraction(n);
+  auto& fraction = work.fraction;
+  fraction.resize(n);
   for (std::ptrdiff_t k = 0; k < std::ptrdiff_t(n); ++k) {
     const std::ptrdiff_t lo = std::max<std::ptrdiff_t>(0, k - m / 2);
     const std::ptrdiff_t hi = std::min<std::ptrdiff_t>(std::ptrdiff_t(n), k - m / 2 + m);
@@ -209,6 +232,35 @@ std::size_t change_point(const std::vector<double>& x, std::size_t lo, std::size
     }
   }
   return best_k;
+}
+
+// Mean square of x[start, end) after a causal high-pass, run from `lead`
+// samples earlier so its start-up transient has died out (power needs no zero phase).
+double highband_power(const std::vector<double>& x, std::size_t start, std::size_t end,
+                      const Sos& highpass, std::size_t lead) {
+  const std::size_t from = start > lead ? start - lead : 0;
+  thread_local std::vector<double> segment;
+  segment.assign(x.begin() + std::ptrdiff_t(from), x.begin() + std::ptrdiff_t(end));
+  sosfilt(highpass, segment);
+  double ss = 0.0;
+  for (std::size_t i = start - from; i < segment.size(); ++i) ss += segment[i] * segment[i];
+  return ss / double(std::max<std::size_t>(1, end - start));
+}
+
+// Drops candidates without broadband power (see BurstOptions::spike_reject_hz); returns how many.
+int reject_spikes(std::vector<Interval>& intervals, const std::vector<double>& filtered,
+                  RestWindow rest, double fs_hz, const BurstOptions& options) {
+  if (options.spike_reject_hz <= 0 || intervals.empty()) return 0;
+  const Sos highpass =
+      butterworth(FilterKind::highpass, 8, options.spike_reject_hz, 0, fs_hz, "spike_reject_hz");
+  const std::size_t lead = std::size_t(settling_samples(highpass));
+  const double rest_power = highband_power(filtered, rest.start, rest.end, highpass, lead);
+  const std::size_t before = intervals.size();
+  std::erase_if(intervals, [&](const Interval& iv) {
+    return !(highband_power(filtered, iv.onset, iv.offset, highpass, lead) >=
+             options.spike_power_ratio * rest_power);
+  });
+  return int(before - intervals.size());
 }
 
 void refine_intervals(std::vector<Interval>& intervals, const std::vector<double>& filtered,
@@ -328,6 +380,15 @@ void validate(const BurstOptions& o, double fs_hz, double duration_s) {
         "0 (none) or a mains frequency below fs/2 = " + core::format_value(fs_hz / 2) + " Hz");
   }
   (void)design_filter(fs_hz, o);  // band edges against the Nyquist frequency
+  if (o.spike_reject_hz < 0 || (o.spike_reject_hz > 0 && o.spike_reject_hz >= o.band_high_hz)) {
+    throw core::InputError("", "spike_reject_hz", core::format_value(o.spike_reject_hz),
+                           "0 (off) or a frequency below the band's high edge " +
+                               core::format_value(o.band_high_hz) + " Hz");
+  }
+  if (!(o.spike_power_ratio > 0) || !std::isfinite(o.spike_power_ratio)) {
+    throw core::InputError("", "spike_power_ratio", core::format_value(o.spike_power_ratio),
+                           "a positive number");
+  }
   (void)duration_s;
 }
 
@@ -359,11 +420,15 @@ std::vector<Interval> threshold_intervals(const std::vector<double>& x, double t
 void filter_channel(std::vector<double>& x, double fs_hz, const BurstOptions& options) {
   if (options.detrend) remove_linear_trend(x);
   const Sos sos = design_filter(fs_hz, options);
-  sosfiltfilt(sos, x, settling_samples(sos), Padding::even);
+  sosfiltfilt(sos, x, settling_samples(sos), Padding::even, notch_frequencies(fs_hz, options),
+              fs_hz);
 }
 
-ChannelBursts detect_channel(std::vector<double> filtered, double fs_hz, double time_offset_s,
-                             const BurstOptions& options, int channel_index) {
+namespace {
+
+ChannelBursts detect_filtered(const std::vector<double>& filtered, double fs_hz,
+                              double time_offset_s, const BurstOptions& options, int channel_index,
+                              Workspace& work) {
   ChannelBursts result;
   result.fs_hz = fs_hz;
   result.rest_auto = options.rest_auto;
@@ -383,31 +448,40 @@ ChannelBursts detect_channel(std::vector<double> filtered, double fs_hz, double 
     double mean = 0, sd = 0;
     mean_sd(filtered, rest, mean, sd);
     double zeta = 0.0;
-    intervals = bonato_intervals(filtered, sd * sd, fs_hz, options, zeta);
+    intervals = bonato_intervals(filtered, sd * sd, fs_hz, options, zeta, work);
     result.rest_mean = mean;
     result.rest_sd = sd;
     result.threshold = zeta;
   } else {
-    std::vector<double> processed;
+    std::vector<double>& processed = work.processed;
     if (options.method == Method::tkeo) {
-      auto psi = tkeo(filtered);
-      for (auto& v : psi) v = std::abs(v);
-      BurstOptions smoothing = options;
-      if (smoothing.envelope == EnvelopeKind::hilbert) smoothing.envelope = EnvelopeKind::rectify;
-      if (smoothing.envelope == EnvelopeKind::rms) {
-        processed = moving_rms(psi, std::max(1, int(samples_of(options.rms_window_ms, fs_hz))));
+      // |TKEO| (emg/envelope.hpp's tkeo), written into the workspace.
+      const std::size_t count = filtered.size();
+      processed.resize(count);
+      for (std::size_t i = 1; i + 1 < count; ++i) {
+        processed[i] = std::abs(filtered[i] * filtered[i] - filtered[i - 1] * filtered[i + 1]);
+      }
+      if (count >= 3) {
+        processed[0] = processed[1];
+        processed[count - 1] = processed[count - 2];
       } else {
-        lowpass_in_place(psi, fs_hz, options.envelope_hz);
-        processed = std::move(psi);
+        for (std::size_t i = 0; i < count; ++i) processed[i] = filtered[i] * filtered[i];
+      }
+      if (options.envelope == EnvelopeKind::rms) {
+        processed =
+            moving_rms(processed, std::max(1, int(samples_of(options.rms_window_ms, fs_hz))));
+      } else {
+        lowpass_in_place(processed, fs_hz, options.envelope_hz);
       }
     } else {
-      processed = envelope_of(filtered, fs_hz, options);
+      envelope_of(filtered, fs_hz, options, processed);
     }
     mean_sd(processed, rest, result.rest_mean, result.rest_sd);
     const double h = options.method == Method::tkeo ? options.tkeo_h : options.h;
     result.threshold = result.rest_mean + h * result.rest_sd;
     intervals = threshold_intervals(processed, result.threshold, min_duration, min_gap);
   }
+  result.rejected_spikes = reject_spikes(intervals, filtered, rest, fs_hz, options);
   if (options.refine) refine_intervals(intervals, filtered, rest, fs_hz, options);
   for (const auto& interval : intervals) {
     core::Burst burst;
@@ -439,6 +513,14 @@ ChannelBursts detect_channel(std::vector<double> filtered, double fs_hz, double 
   return result;
 }
 
+}  // namespace
+
+ChannelBursts detect_channel(std::vector<double> filtered, double fs_hz, double time_offset_s,
+                             const BurstOptions& options, int channel_index) {
+  Workspace work;
+  return detect_filtered(filtered, fs_hz, time_offset_s, options, channel_index, work);
+}
+
 core::BurstTable EmgAnalysis::bursts() const {
   core::BurstTable all;
   for (const auto& channel : channels)
@@ -451,16 +533,20 @@ EmgAnalysis analyze_emg(const core::EmgRecording& recording, const BurstOptions&
   EmgAnalysis analysis;
   const Sos sos = design_filter(recording.fs_hz, options);
   const int padlen = settling_samples(sos);
+  const std::vector<double> hum_hz = notch_frequencies(recording.fs_hz, options);
+  Workspace work;
   for (int c = 0; c < recording.channel_count(); ++c) {
     auto start = std::chrono::steady_clock::now();
-    std::vector<double> x(recording.samples.row(c).data(),
-                          recording.samples.row(c).data() + recording.sample_count());
+    std::vector<double>& x = work.filtered;
+    x.assign(recording.samples.row(c).data(),
+             recording.samples.row(c).data() + recording.sample_count());
     if (options.detrend) remove_linear_trend(x);
-    sosfiltfilt(sos, x, padlen, Padding::even);  // see Padding: no edge transients on noise
+    // Even padding (no edge transients on noise), the notched hum continued across the ends.
+    sosfiltfilt(sos, x, padlen, Padding::even, hum_hz, recording.fs_hz);
     analysis.filter_s += seconds_since(start);
     start = std::chrono::steady_clock::now();
     ChannelBursts channel =
-        detect_channel(std::move(x), recording.fs_hz, recording.time_offset_s, options, c);
+        detect_filtered(x, recording.fs_hz, recording.time_offset_s, options, c, work);
     analysis.detect_s += seconds_since(start);
     channel.name = c < int(recording.channels.size()) ? recording.channels[std::size_t(c)].name
                                                       : "ch" + std::to_string(c + 1);

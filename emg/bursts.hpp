@@ -28,8 +28,12 @@ struct BurstOptions {
   int order = 4;                // band-pass order (even; 4 = 2nd-order prototype). Cost: ~linear
   bool detrend = true;          // remove DC and linear drift before filtering
   double notch_hz = 0.0;        // mains frequency (50 or 60); 0 = no notch
-  int notch_harmonics = 0;  // harmonics notched besides the fundamental; 0 = all below band_high
-  double notch_q = 30.0;    // notch quality factor (bandwidth f/q)
+  // A zero-phase notch takes the burst's own power within f/Q of each notch out and spreads it
+  // over ~Q/(π f) before and after the burst, where the detector sees it: the ringing's amplitude
+  // falls as 1/Q and with fewer notches. At Q = 30 with all nine in-band 50 Hz notches the median
+  // onset error was 16 ms; Q = 100 with two harmonics, 1.1 ms (docs/emg.md, hum table).
+  int notch_harmonics = 2;  // harmonics notched besides the fundamental; 0 = all below band_high
+  double notch_q = 100.0;   // notch quality factor (−3 dB bandwidth f/q: 0.5 Hz at 50 Hz)
   Method method = Method::threshold;
   EnvelopeKind envelope = EnvelopeKind::rectify;
   double envelope_hz = 50.0;    // envelope low-pass cutoff (rectify, hilbert; also TKEO)
@@ -48,8 +52,13 @@ struct BurstOptions {
   double bonato_p = 0.01;          // double threshold: per-sample false-alarm probability at rest
   double bonato_window_ms = 25.0;  // double threshold: window of the sample-count test
   double bonato_fraction =
-      0.25;            // double threshold: fraction of the window above the first threshold
-  bool refine = true;  // move each onset/offset to the variance change point nearby
+      0.25;  // double threshold: fraction of the window above the first threshold
+  // ECG rejection: a candidate burst is kept only if the power of the filtered signal above
+  // spike_reject_hz within it is at least spike_power_ratio × the rest window's. EMG is
+  // broadband; QRS-like spikes put their energy below ~40 Hz, so they raise only the low band.
+  double spike_reject_hz = 100.0;  // 0 = off; must lie below band_high_hz
+  double spike_power_ratio = 2.0;
+  bool refine = true;              // move each onset/offset to the variance change point nearby
   double refine_window_ms = 40.0;  // search half-width around the detected crossing
   bool median_frequency = true;    // Welch median frequency of each burst (FFTW)
   int psd_segment = 256;           // Welch segment length for the per-burst spectra
@@ -80,6 +89,9 @@ struct BurstOptions {
     v("bonato_p", bonato_p, "double threshold: false-alarm probability per sample");
     v("bonato_window_ms", bonato_window_ms, "double threshold: window, ms");
     v("bonato_fraction", bonato_fraction, "double threshold: fraction of window above threshold");
+    v("spike_reject_hz", spike_reject_hz,
+      "keep candidates with power above this frequency (0 = off), Hz");
+    v("spike_power_ratio", spike_power_ratio, "their power there over the rest window's, at least");
     v("refine", refine, "refine onsets/offsets at the maximum-likelihood variance change point");
     v("refine_window_ms", refine_window_ms, "refinement search half-width, ms");
     v("median_frequency", median_frequency, "compute each burst's median frequency");
@@ -100,6 +112,7 @@ struct ChannelBursts {
   double rest_sd = 0.0;
   double threshold = 0.0;       // rest_mean + h·rest_sd
   double rest_intensity = 0.0;  // mean |filtered| over the rest window (area / duration at rest)
+  int rejected_spikes = 0;      // candidates dropped by the ECG rule (spike_reject_hz)
   core::BurstTable bursts;
 };
 

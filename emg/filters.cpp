@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numeric>
 
+#include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
 
 #include "core/error.hpp"
@@ -76,6 +77,62 @@ void run_cascade(const std::vector<Section>& sections, double* state, double* x,
     }
     k += group;
   }
+}
+
+// Sinusoids at given angular frequencies (rad/sample) fitted by least squares to a stretch of
+// samples; t counts samples from the stretch's first one. Phasors are advanced by rotation, not
+// by sin/cos per sample (the stretch can be seconds long at 10 kHz).
+struct Tones {
+  std::vector<double> omega, c, s;
+  // The fitted sum at t0, t0 + dt, … (count values).
+  std::vector<double> samples(double t0, double dt, std::size_t count) const {
+    std::vector<double> out(count, 0.0);
+    for (std::size_t j = 0; j < omega.size(); ++j) {
+      Complex z = std::polar(1.0, omega[j] * t0);
+      const Complex step = std::polar(1.0, omega[j] * dt);
+      for (std::size_t i = 0; i < count; ++i) {
+        out[i] += c[j] * z.real() + s[j] * z.imag();
+        z *= step;
+      }
+    }
+    return out;
+  }
+};
+
+Tones fit_tones(const double* x, std::size_t length, const std::vector<double>& omega) {
+  Tones tones;
+  // A tone needs about two periods in the stretch to be told from the others and from noise.
+  for (double w : omega) {
+    if (double(length) * w >= 4.0 * core::kPi) tones.omega.push_back(w);
+  }
+  const std::size_t m = tones.omega.size();
+  tones.c.assign(m, 0.0);
+  tones.s.assign(m, 0.0);
+  if (m == 0) return tones;
+  Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(Eigen::Index(2 * m), Eigen::Index(2 * m));
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(Eigen::Index(2 * m));
+  std::vector<double> basis(2 * m);
+  std::vector<Complex> z(m, 1.0), step(m);
+  for (std::size_t j = 0; j < m; ++j) step[j] = std::polar(1.0, tones.omega[j]);
+  for (std::size_t i = 0; i < length; ++i) {
+    for (std::size_t j = 0; j < m; ++j) {
+      basis[2 * j] = z[j].real();
+      basis[2 * j + 1] = z[j].imag();
+      z[j] *= step[j];
+    }
+    for (std::size_t a = 0; a < 2 * m; ++a) {
+      rhs[Eigen::Index(a)] += basis[a] * x[i];
+      for (std::size_t b = a; b < 2 * m; ++b)
+        normal(Eigen::Index(a), Eigen::Index(b)) += basis[a] * basis[b];
+    }
+  }
+  normal = normal.selfadjointView<Eigen::Upper>();
+  const Eigen::VectorXd coef = normal.ldlt().solve(rhs);
+  for (std::size_t j = 0; j < m; ++j) {
+    tones.c[j] = coef[Eigen::Index(2 * j)];
+    tones.s[j] = coef[Eigen::Index(2 * j + 1)];
+  }
+  return tones;
 }
 
 }  // namespace
@@ -256,18 +313,42 @@ int settling_samples(const Sos& sos, double tolerance) {
   return int(std::ceil(std::log(tolerance) / std::log(radius)));
 }
 
-void sosfiltfilt(const Sos& sos, std::vector<double>& x, int padlen, Padding padding) {
+void sosfiltfilt(const Sos& sos, std::vector<double>& x, int padlen, Padding padding,
+                 std::span<const double> continued_hz, double fs_hz) {
   const std::size_t n = x.size();
   if (n == 0 || sos.sections.empty()) return;
   if (padlen < 0) padlen = 3 * (2 * int(sos.sections.size()) + 1);
   const std::size_t pad = std::min<std::size_t>(std::size_t(padlen), n - 1);
   // The extension lives in two small buffers and the record is filtered in place: no copy of the
   // whole record (a fresh n-sized buffer costs its page faults on every call).
-  const double odd = padding == Padding::odd ? 1.0 : 0.0;
-  const double sign = padding == Padding::odd ? -1.0 : 1.0;
   std::vector<double> head(pad), tail(pad);
-  for (std::size_t i = 0; i < pad; ++i) head[i] = 2.0 * odd * x[0] + sign * x[pad - i];
-  for (std::size_t i = 0; i < pad; ++i) tail[i] = 2.0 * odd * x[n - 1] + sign * x[n - 2 - i];
+  if (pad > 0) {
+    std::vector<double> omega;
+    for (double f : continued_hz) {
+      if (f > 0 && fs_hz > 0 && f < fs_hz / 2) omega.push_back(2.0 * core::kPi * f / fs_hz);
+    }
+    // Each end: x = s + r over the pad + 1 samples at that end (s the fitted sinusoids); the
+    // extension is s continued plus r reflected. Stretch times: the start's runs 0..pad from
+    // x[0], the end's 0..pad from x[n-1-pad].
+    const Tones start = fit_tones(x.data(), pad + 1, omega);
+    const Tones end = fit_tones(x.data() + (n - 1 - pad), pad + 1, omega);
+    const auto start_inside = start.samples(0.0, 1.0, pad + 1);         // at x[k], k = 0..pad
+    const auto start_outside = start.samples(-1.0, -1.0, pad);          // k = 1..pad before x[0]
+    const auto end_inside = end.samples(double(pad), -1.0, pad + 1);    // at x[n-1-k]
+    const auto end_outside = end.samples(double(pad) + 1.0, 1.0, pad);  // k = 1..pad after
+    const double r0 = x[0] - start_inside[0], r_last = x[n - 1] - end_inside[0];
+    const bool odd = padding == Padding::odd;
+    for (std::size_t i = 0; i < pad; ++i) {
+      const std::size_t k = pad - i;  // this head sample sits k samples before x[0]
+      const double r = x[k] - start_inside[k];
+      head[i] = (odd ? 2.0 * r0 - r : r) + start_outside[k - 1];
+    }
+    for (std::size_t i = 0; i < pad; ++i) {
+      const std::size_t k = i + 1;  // k samples after x[n-1]
+      const double r = x[n - 1 - k] - end_inside[k];
+      tail[i] = (odd ? 2.0 * r_last - r : r) + end_outside[k - 1];
+    }
+  }
   const auto zi = sosfilt_zi(sos);
   std::vector<double> state(zi.size());
   const double first = pad > 0 ? head[0] : x[0];

@@ -61,8 +61,15 @@ enum class Padding { odd, even };
 // initial conditions (scipy.signal.sosfiltfilt's method). padlen < 0 chooses scipy's default
 // 3·(2·sections + 1); every padlen is capped at size − 1. The magnitude response is |H|² (−6 dB at
 // a Butterworth edge) with no phase shift.
+//
+// continued_hz: frequencies (Hz, with fs_hz) whose sinusoids are fitted (least squares) over the
+// stretch each end is reflected from and continued across the end, so only the remainder is
+// reflected. Any reflection of a sinusoid jumps in phase at the end; a narrow notch at that
+// frequency then rings for ~Q/(π f0) (0.2 s for 50 Hz at Q = 30) with up to twice the hum's
+// amplitude, which a detector reads as a burst. Pass the notched mains frequencies here.
 void sosfiltfilt(const Sos& sos, std::vector<double>& x, int padlen = -1,
-                 Padding padding = Padding::odd);
+                 Padding padding = Padding::odd, std::span<const double> continued_hz = {},
+                 double fs_hz = 0.0);
 
 // Samples for the slowest pole to decay to `tolerance` (a padding long enough for any start-up
 // transient to die out before the record begins).

@@ -1,5 +1,7 @@
 // Accuracy versus run time of the EMG burst detectors on synthetic records with known bursts.
-//   bench_emg_accuracy [--duration-s 60] [--channels 8] [--fs 10000] [--seed 1]
+//   bench_emg_accuracy [--duration-s 60] [--channels 8] [--fs 10000] [--seed 1] [--snr-db X]
+//     [--method M] [--h H] [--refine 0|1] [--hum-hz 50 --notch 50 [--notch-q Q]
+//     [--notch-harmonics K]] [--ecg-rate-hz F] [--spike-reject-hz F (0 = off)]
 // Prints a Markdown table: method, SNR, median |onset error|, median |offset error|, missed,
 // false bursts per minute of rest, run time and throughput.
 #include <chrono>
@@ -45,6 +47,18 @@ int main(int argc, char** argv) {
       base.refine = value != 0;
     else if (flag == "--bonato-p")
       base.bonato_p = value;
+    else if (flag == "--hum-hz")
+      synth.hum_hz = value;
+    else if (flag == "--notch")
+      base.notch_hz = value;
+    else if (flag == "--notch-q")
+      base.notch_q = value;
+    else if (flag == "--notch-harmonics")
+      base.notch_harmonics = int(value);
+    else if (flag == "--ecg-rate-hz")
+      synth.ecg_rate_hz = value;
+    else if (flag == "--spike-reject-hz")
+      base.spike_reject_hz = value;
     else if (flag == "--method") {
       emg::Method m;
       if (emg::parse(argv[i + 1], m)) methods = {m};
@@ -59,8 +73,11 @@ int main(int argc, char** argv) {
       "| method | SNR dB | bursts | median onset err ms | median offset err ms | missed %% | false "
       "/ min rest | CPU time s | M samples/s |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
-  std::printf("settings: h %.2f, envelope %.0f Hz, min duration %.0f ms, refine %s\n\n", base.h,
-              base.envelope_hz, base.min_duration_ms, base.refine ? "on" : "off");
+  std::printf(
+      "settings: h %.2f, envelope %.0f Hz, min duration %.0f ms, refine %s, notch %.0f Hz (Q %.0f, "
+      "%d harmonics), spike rule %.0f Hz; record: hum %.0f Hz, ECG %.2f /s\n\n",
+      base.h, base.envelope_hz, base.min_duration_ms, base.refine ? "on" : "off", base.notch_hz,
+      base.notch_q, base.notch_harmonics, base.spike_reject_hz, synth.hum_hz, synth.ecg_rate_hz);
   for (const auto method : methods) {
     for (double snr : snrs) {
       synth.snr_db = snr;

@@ -12,12 +12,14 @@ using namespace scincus;
 
 namespace {
 
+core::EmgRecording make_record(double duration_s) {
+  emg::SynthOptions o;  // 8 channels, 10 kHz, 10 dB, 2 Hz bursts at 35 % duty
+  o.duration_s = duration_s;
+  return emg::render_emg(o, emg::rhythmic_bursts(o));
+}
+
 const core::EmgRecording& record() {
-  static const core::EmgRecording recording = [] {
-    emg::SynthOptions o;  // 8 channels, 10 kHz, 10 dB, 2 Hz bursts at 35 % duty
-    o.duration_s = 10.0;
-    return emg::render_emg(o, emg::rhythmic_bursts(o));
-  }();
+  static const core::EmgRecording recording = make_record(10.0);
   return recording;
 }
 
@@ -37,7 +39,42 @@ void BM_Pipeline(benchmark::State& state) {
   state.SetLabel(std::string(emg::to_string(options.method)));
   report(state, r);
 }
-BENCHMARK(BM_Pipeline)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Pipeline)
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime();
+
+// A 60 s record (4.8 M samples, 4.8 MB per channel array): the per-channel arrays no longer fit
+// in cache, so this measures the memory-bound regime of long recordings.
+void BM_PipelineLongRecord(benchmark::State& state) {
+  static const core::EmgRecording r = make_record(60.0);
+  emg::BurstOptions options;
+  for (auto _ : state) benchmark::DoNotOptimize(emg::analyze_emg(r, options));
+  report(state, r);
+}
+BENCHMARK(BM_PipelineLongRecord)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
+
+// What the default ECG spike rule costs (threshold method, rule off).
+void BM_PipelineNoSpikeRule(benchmark::State& state) {
+  const auto& r = record();
+  emg::BurstOptions options;
+  options.spike_reject_hz = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(emg::analyze_emg(r, options));
+  report(state, r);
+}
+BENCHMARK(BM_PipelineNoSpikeRule)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
+
+// With --notch 50 (three notches at Q = 100: longer padding, the hum fit at each end).
+void BM_PipelineNotch(benchmark::State& state) {
+  const auto& r = record();
+  emg::BurstOptions options;
+  options.notch_hz = 50;
+  for (auto _ : state) benchmark::DoNotOptimize(emg::analyze_emg(r, options));
+  report(state, r);
+}
+BENCHMARK(BM_PipelineNotch)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 
 void BM_PipelineNoRefineNoSpectra(benchmark::State& state) {
   const auto& r = record();
@@ -47,7 +84,7 @@ void BM_PipelineNoRefineNoSpectra(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(emg::analyze_emg(r, options));
   report(state, r);
 }
-BENCHMARK(BM_PipelineNoRefineNoSpectra)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PipelineNoRefineNoSpectra)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 
 // The band-pass alone by order (what a steeper filter costs).
 void BM_BandpassFiltfilt(benchmark::State& state) {
@@ -62,7 +99,12 @@ void BM_BandpassFiltfilt(benchmark::State& state) {
   }
   state.SetItemsProcessed(std::int64_t(state.iterations()) * r.sample_count());
 }
-BENCHMARK(BM_BandpassFiltfilt)->Arg(2)->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BandpassFiltfilt)
+    ->Arg(2)
+    ->Arg(4)
+    ->Arg(8)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime();
 
 }  // namespace
 

@@ -126,31 +126,67 @@ TEST(Detect, BurstAtStartAndOffTheEndAreOpen) {
   EXPECT_NEAR(found[1].intensity, found[1].area / found[1].duration_s, 1e-15);
 }
 
-// Constructed: ECG-like spikes (Ricker wavelets 20× the noise, σ = 8 ms, ~1.2 per second) on a
-// record with real bursts. Their energy lies below ~60 Hz (Ricker peak 1/(πσ√2) ≈ 28 Hz, and at
-// 100 Hz the spectrum is down by e^{-12.6}), so with the band's low edge at 100 Hz — BioSPPy's
-// practice for ECG-contaminated surface EMG, and the documented setting for it (docs/emg.md) —
-// no spike becomes a burst while every true burst is found. With the default 20 Hz edge they do
-// (the spikes pass the band), which the second half shows so the setting's reason stays visible.
+// Constructed: ECG-like spikes (Ricker wavelets σ = 8 ms, ~1.2 per second, 20× and 60× the noise)
+// on a record with real bursts, default settings. The spikes' energy lies below ~60 Hz (Ricker
+// peak 1/(πσ√2) ≈ 28 Hz; at 100 Hz the spectrum is down by e^{-12.6}), so they pass the 20 Hz
+// band edge and cross the envelope threshold, but carry no power above spike_reject_hz = 100 Hz
+// (8th-order high-pass), where every EMG burst does: the default spike rule drops them and keeps
+// every true burst. With
+// the rule off (spike_reject_hz = 0) they do become bursts, so the test shows what it guards.
 TEST(Detect, EcgSpikesAreNotBursts) {
-  SynthOptions o = short_record(10);
-  o.channels = 1;
-  o.ecg_rate_hz = 1.2;
-  const std::vector<SynthBurst> bursts = {{0, 2.0, 2.4, 1.0}, {0, 4.0, 4.5, 1.0}};
-  BurstOptions options;
-  options.rest_window_s = 0.3;
-  options.band_low_hz = 100;
-  const auto rec = render_emg(o, bursts);
-  for (const Method method : {Method::threshold, Method::double_threshold, Method::tkeo}) {
-    options.method = method;
-    const auto found = analyze_emg(rec, options).bursts();
-    const auto score = score_detection(truth_table(o, bursts), found, 1, o.duration_s);
-    EXPECT_EQ(score.false_bursts, 0) << to_string(method);
-    EXPECT_EQ(score.missed, 0) << to_string(method);
+  for (const double amplitude : {20.0, 60.0}) {
+    SynthOptions o = short_record(10);
+    o.channels = 1;
+    o.ecg_rate_hz = 1.2;
+    o.ecg_amplitude = amplitude;
+    const std::vector<SynthBurst> bursts = {{0, 2.0, 2.4, 1.0}, {0, 4.0, 4.5, 1.0}};
+    BurstOptions options;
+    options.rest_window_s = 0.3;
+    const auto rec = render_emg(o, bursts);
+    for (const Method method : {Method::threshold, Method::double_threshold, Method::tkeo}) {
+      options.method = method;
+      const auto analysis = analyze_emg(rec, options);
+      const auto score =
+          score_detection(truth_table(o, bursts), analysis.bursts(), 1, o.duration_s);
+      EXPECT_EQ(score.false_bursts, 0) << to_string(method) << " " << amplitude;
+      EXPECT_EQ(score.missed, 0) << to_string(method) << " " << amplitude;
+      // At 60× a spike that lands on a burst's onset is merged into it and pulls it early by up
+      // to ~20 ms (docs/emg.md, ECG contamination); the onset bound is asserted at 20×.
+      if (amplitude < 30) {
+        EXPECT_LT(score.median_onset_error_s(), 3e-3) << to_string(method) << " " << amplitude;
+      }
+      EXPECT_GT(analysis.channels[0].rejected_spikes, 0) << to_string(method) << " " << amplitude;
+    }
+    BurstOptions without_rule;
+    without_rule.rest_window_s = 0.3;
+    without_rule.spike_reject_hz = 0;
+    const auto unguarded = analyze_emg(rec, without_rule).bursts();
+    EXPECT_GT(score_detection(truth_table(o, bursts), unguarded, 1, o.duration_s).false_bursts, 0)
+        << amplitude;
   }
-  const auto with_default_band = analyze_emg(rec, BurstOptions{}).bursts();
-  EXPECT_GT(
-      score_detection(truth_table(o, bursts), with_default_band, 1, o.duration_s).false_bursts, 0);
+}
+
+// Constructed: a record of baseline noise and mains hum only (3× and 30× the noise SD, 50 Hz at
+// 4 kHz and 60 Hz at 10 kHz), analysed with --notch: no burst anywhere, the first and last 0.2 s
+// included (where the notch used to ring on the reflected hum), for every method.
+TEST(Detect, NotchedHumOnlyRecordHasNoBursts) {
+  for (const double hum_hz : {50.0, 60.0}) {
+    for (const double hum_sd : {3.0, 30.0}) {
+      SynthOptions o = short_record(10);
+      o.fs_hz = hum_hz == 50.0 ? 4000.0 : 10000.0;
+      o.hum_hz = hum_hz;
+      o.hum_sd = hum_sd;
+      const auto rec = render_emg(o, {});
+      BurstOptions options;
+      options.notch_hz = hum_hz;
+      for (const Method method : {Method::threshold, Method::double_threshold, Method::tkeo}) {
+        options.method = method;
+        const auto found = analyze_emg(rec, options).bursts();
+        EXPECT_TRUE(found.empty()) << to_string(method) << " " << hum_hz << " Hz, " << hum_sd
+                                   << "x: first at " << (found.empty() ? 0.0 : found[0].onset_s);
+      }
+    }
+  }
 }
 
 TEST(Detect, TooShortRestIsAnError) {

@@ -93,6 +93,30 @@ TEST(Butterworth, HighOrderBandpassIsStableAsSectionsNotAsTransferFunction) {
   const double last = tf_response.back();
   EXPECT_FALSE(std::isfinite(last) && std::abs(last) < 1.0)
       << "the transfer-function form diverges";
+
+  // scipy and MATLAB call butter(8, [10, 500], 'bandpass') "8th order" too, but it has 16 poles
+  // (an 8th-order prototype). That one fails as a transfer function even in double precision
+  // (12 poles already do; the 8-pole one in double is still stable, its response 5e-6 off),
+  // while its sections stay stable with a decaying impulse response.
+  for (const int poles : {12, 16}) {
+    const Sos high = butterworth(FilterKind::bandpass, poles, 10, 500, fs);
+    double sos_pole = 0.0;
+    for (auto p : high.poles()) sos_pole = std::max(sos_pole, std::abs(p));
+    EXPECT_LT(sos_pole, 1.0) << poles;
+    auto y = impulse;
+    sosfilt(high, y);
+    double high_tail = 0.0;
+    for (std::size_t i = 30000; i < y.size(); ++i) high_tail += std::abs(y[i]);
+    EXPECT_LT(high_tail, 1e-6) << poles;
+    std::vector<double> hb, ha;
+    sos_to_tf(high, hb, ha);
+    double tf_pole = 0.0;
+    for (auto p : polynomial_roots(ha)) tf_pole = std::max(tf_pole, std::abs(p));
+    EXPECT_GT(tf_pole, 1.0) << poles << " poles: double-precision transfer function";
+    auto tf = impulse;
+    tf_filter(hb, ha, tf);
+    EXPECT_FALSE(std::isfinite(tf.back()) && std::abs(tf.back()) < 1.0) << poles;
+  }
 }
 
 // Reference: zero-phase filtering multiplies a sinusoid by |H(f)|² with no shift, so at a
@@ -122,6 +146,39 @@ TEST(Sosfiltfilt, EdgesOfConstantAndRampHaveNoTransient) {
   sosfiltfilt(sos, y, 600);
   for (std::size_t i = 0; i < ramp.size(); ++i) EXPECT_NEAR(y[i], ramp[i], 1e-3 * 30) << i;
   for (std::size_t i = 1000; i < 2000; ++i) EXPECT_NEAR(y[i], ramp[i], 1e-9);
+}
+
+// Reference: a steady sinusoid at a notch's frequency is removed exactly (|H(f0)| = 0), so the
+// zero-phase output of pure hum is zero everywhere, edges included, once the padding continues the
+// sinusoid (least-squares fit over the reflected stretch: exact for a pure tone). The bound is the
+// padding's settling tolerance (the slowest pole decays to 1e-3 over the pad). Reflecting the hum
+// instead (even padding) jumps its phase at each end, and the Q = 100 notch rings there with a
+// large fraction of the hum's amplitude for ~Q/(π f0) = 0.6 s: the false edge "bursts" of before.
+TEST(Sosfiltfilt, NotchedHumHasNoEdgeRingingWhenContinued) {
+  for (const double fs : {4000.0, 10000.0}) {
+    for (const double f0 : {50.0, 60.0}) {
+      Sos sos = butterworth(FilterKind::bandpass, 4, 20, 450, fs);
+      sos.sections.push_back(notch(f0, 100, fs));
+      sos.sections.push_back(notch(2 * f0, 100, fs));
+      std::vector<double> hum(std::size_t(4 * fs));
+      for (std::size_t i = 0; i < hum.size(); ++i) {
+        const double t = double(i) / fs;
+        hum[i] = std::sin(2 * kPi * f0 * t + 0.7) + 0.4 * std::cos(2 * kPi * 2 * f0 * t + 2.0);
+      }
+      const std::vector<double> tones = {f0, 2 * f0};
+      auto continued = hum;
+      sosfiltfilt(sos, continued, settling_samples(sos), Padding::even, tones, fs);
+      double worst = 0.0;
+      for (double v : continued) worst = std::max(worst, std::abs(v));
+      EXPECT_LT(worst, 2e-3) << fs << " " << f0;
+      auto reflected = hum;
+      sosfiltfilt(sos, reflected, settling_samples(sos), Padding::even);
+      double edge = 0.0;
+      for (std::size_t i = 0; i < std::size_t(0.2 * fs); ++i)
+        edge = std::max(edge, std::abs(reflected[i]));
+      EXPECT_GT(edge, 0.1) << fs << " " << f0;
+    }
+  }
 }
 
 // Reference: the notch response (b = g[1, −2cos w0, 1]) is exactly zero at f0 and 1 at DC.
