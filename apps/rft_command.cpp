@@ -194,6 +194,8 @@ void run_rft(const RftArguments& a) {
                 {"termination", rft::to_string(p.termination)},
                 {"message", p.message},
                 {"torque_side_mismatch", number_or_null(p.side_mismatch)},
+                {"recoil_fallback_phases", p.recoil_fallback_phases},
+                {"recoil_multistart_phases", p.recoil_multistart_phases},
                 {"medium",
                  {{"name", in.medium.name},
                   {"source", in.medium.source},
@@ -345,7 +347,8 @@ void add_model_options(CLI::App* c, RftArguments& a) {
                 "Head drag: none, plate, or a fraction of a flat plate (0.3, tapered head)");
   c->add_option("--medium", a.medium,
                 "Medium TOML file (default: the built-in placeholder, "
-                "rft_model/media/placeholder_glass_3mm.toml)");
+                "rft_model/media/placeholder_glass_3mm.toml; DEM-calibrated on a reduced bed: "
+                "rft_model/media/dem_glass_3mm_reduced.toml)");
   c->add_option("--law", a.law, "Force-law form for a granular medium: seed or friction");
   c->add_flag("--recoil", a.recoil, "Solve surge, sway and yaw per phase (net force, torque = 0)");
   c->add_option("--elements", a.elements, "Elements along the body (32)");

@@ -7,7 +7,8 @@
 //   kinematics  sample the inextensible body (core::BodyWave) at elements × phases nodes
 //   effects     HeadDrag (if head_drag > 0), Recoil (if options.recoil)
 //   steady      Brent on v_x: cycle-mean net thrust = 0 (rigid motion forward only)
-//   Recoil      per phase, Newton on surge, sway and yaw rate: net force and torque = 0
+//   Recoil      per phase, Newton on surge, sway and yaw rate: net force and torque = 0; where
+//               it stalls, globalized fallbacks (phase_balance.hpp), counted in the result
 //   outputs     η, speed, power, torque field (tail side, checked against the head side),
 //               activation per side, onsets/offsets/lags per position, v_torque / v_curvature
 #include <optional>
@@ -17,6 +18,7 @@
 #include "core/field.hpp"
 #include "rft_model/body.hpp"
 #include "rft_model/force_law.hpp"
+#include "rft_model/sampling.hpp"  // sample_body
 
 namespace scincus::rft {
 
@@ -89,8 +91,14 @@ struct Propulsion {
   std::vector<double> surge_m_s, sway_m_s, yaw_rate_rad_s;
   double max_force_residual = 0.0;
   double max_torque_residual = 0.0;
+  // Phases where Newton (continued from the previous phases, then polished) stalled and the
+  // fallbacks of phase_balance.hpp ran: continuation from solved neighbours in both directions,
+  // the steady motion, and last the bounded multi-start (fixed seed), with the starts it tried.
+  int recoil_fallback_phases = 0;
+  int recoil_multistart_phases = 0;
+  int recoil_multistart_starts = 0;
   int iterations = 0;
-  int force_evaluations = 0;  // sweeps over all nodes of one phase (a Jacobian counts as one)
+  int force_evaluations = 0;  // sweeps over all nodes of one phase (residual and Jacobian: one)
 };
 
 // Throws InputError for invalid inputs; a missing root is reported in the result (termination).
@@ -101,12 +109,5 @@ Propulsion solve_propulsion(const Medium& medium, const Body& body, const WaveSp
 // function whose root is the steady speed; exposed for tests and benches).
 double mean_thrust(const Medium& medium, const Body& body, const WaveSpec& wave,
                    const PropulsionOptions& options, double v_x_m_s);
-
-// The sampled body at (s, t), body frame, as the solve sees it (tabulated inverse of BodyWave's
-// arc-length map; exposed so tests can compare it with core::BodyWave).
-struct BodySample {
-  double x_m, y_m, vx_m_s, vy_m_s, tangent_angle_rad;
-};
-BodySample sample_body(const Body& body, const WaveSpec& wave, double s_m, double t_s);
 
 }  // namespace scincus::rft

@@ -3,3 +3,4 @@ scincus_add_bench(bench_rft_model SOURCES rft_bench.cpp DEPENDS scincus_rft_mode
 add_executable(rft_accuracy rft_accuracy.cpp)
 target_include_directories(rft_accuracy PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(rft_accuracy PRIVATE scincus_rft_model scincus_build_flags)
+target_compile_definitions(rft_accuracy PRIVATE SCINCUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
