@@ -11,7 +11,13 @@
 // Tangential laws: Coulomb F_t = −μ F_n t̂ (sliding friction, no static friction), and the
 // Cundall–Strack spring F_t = −min(k_t |ξ|, μ F_n) ξ̂ with ξ = ∫ v_t dt kept per contact.
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <limits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace scincus::dem {
 
@@ -33,6 +39,20 @@ inline double dot(Vec3 a, Vec3 b) {
 inline Vec3 cross(Vec3 a, Vec3 b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
+// Square root without the errno check of std::sqrt (the same correctly rounded result).
+inline double root(double v) {
+#if defined(__SSE2__)
+  return _mm_cvtsd_f64(_mm_sqrt_sd(_mm_setzero_pd(), _mm_set_sd(v)));
+#else
+  return std::sqrt(v);
+#endif
+}
+// cond ? a : b on the bits, so that the compiler cannot turn it into a (mispredicted) branch.
+inline double select(bool cond, double a, double b) {
+  const std::uint64_t mask = std::uint64_t(0) - std::uint64_t(cond);
+  return std::bit_cast<double>((std::bit_cast<std::uint64_t>(a) & mask) |
+                               (std::bit_cast<std::uint64_t>(b) & ~mask));
+}
 inline double norm(Vec3 a) {
   return std::sqrt(dot(a, a));
 }
@@ -51,7 +71,7 @@ inline double hertz_normal(double delta, double sqrt_delta, double v_n, double k
   return f > 0.0 ? f : 0.0;
 }
 inline double hertz_normal(double delta, double v_n, double k, double g_n) {
-  return hertz_normal(delta, std::sqrt(delta), v_n, k, g_n);
+  return hertz_normal(delta, root(delta), v_n, k, g_n);
 }
 // dF/dδ of the elastic part at δ (the contact's current normal stiffness, N/m).
 inline double hertz_stiffness(double sqrt_delta, double k) {
@@ -68,10 +88,13 @@ inline double linear_normal(double delta, double v_n, double k, double g_n) {
 // never reverses v_t inside a step (a bare sign(v_t) law chatters around rolling); at slip speeds
 // above μ F_n / stop_gain it is exactly Coulomb. stop_gain = +inf gives the bare law.
 inline Vec3 coulomb_tangential(Vec3 v_t, double f_n, double mu, double stop_gain) {
-  const double speed = norm(v_t);
-  if (speed <= 0.0) return {};
-  const double magnitude = std::min(mu * f_n, stop_gain * speed);
-  return (-magnitude / speed) * v_t;
+  // min(μ F_n, γ |v_t|) / |v_t|, compared squared and selected without a branch (the choice is
+  // unpredictable in a dense bed); v_t = 0 gives a finite factor times 0.
+  const double speed2 = dot(v_t, v_t);
+  const double cap = mu * f_n;
+  const double slide = -cap / root(std::max(speed2, std::numeric_limits<double>::min()));
+  const double factor = select(cap * cap >= stop_gain * stop_gain * speed2, -stop_gain, slide);
+  return factor * v_t;
 }
 
 // Cundall–Strack spring: xi (the accumulated tangential displacement, updated in place) is first

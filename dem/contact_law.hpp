@@ -28,7 +28,7 @@ inline double contact_force(Vec3 n, double delta, Vec3 v_rel, const PairCoeffici
   double f_n = 0.0;
   double stiffness = 0.0;
   if constexpr (std::is_same_v<Normal, HertzLaw>) {
-    const double s = std::sqrt(delta);
+    const double s = root(delta);
     f_n = hertz_normal(delta, s, v_n, c.k, c.g_n);
     stiffness = hertz_stiffness(s, c.k);
   } else {

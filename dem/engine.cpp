@@ -7,6 +7,7 @@
 #include <limits>
 #include <numeric>
 #include <stdexcept>
+#include <string_view>
 #include <tuple>
 
 #include "core/units.hpp"
@@ -61,21 +62,43 @@ std::size_t Particles::bytes_per_particle() const {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Pair arrays and kernel variants
+// Pair arrays, thread blocks and kernel variants
 
 struct Engine::PairArrays {
-  // Force on the first grain of each listed pair and n × F_t (zero when not in contact).
-  std::vector<double> fx, fy, fz, tx, ty, tz;
-  // Cundall history ξ of the first grain (only with the cundall model).
+  // Cundall history ξ of the first grain of each listed pair (only with the cundall model).
   std::vector<double> hx, hy, hz;
+  // Force on the first grain and n × F_t of each cross-block pair (threads > 1 only).
+  std::vector<double> fx, fy, fz, tx, ty, tz;
   bool history = false;
-  void resize(std::size_t n) {
-    for (auto* v : {&fx, &fy, &fz, &tx, &ty, &tz}) v->assign(n, 0.0);
+  void resize_history(std::size_t pairs) {
     if (history) {
-      for (auto* v : {&hx, &hy, &hz}) v->assign(n, 0.0);
+      for (auto* v : {&hx, &hy, &hz}) v->assign(pairs, 0.0);
     }
   }
-  std::size_t bytes() const { return (fx.capacity() * 6 + hx.capacity() * 3) * sizeof(double); }
+  void resize_cross(std::size_t cross) {
+    for (auto* v : {&fx, &fy, &fz, &tx, &ty, &tz}) v->resize(cross);
+  }
+  std::size_t bytes() const { return (hx.capacity() * 3 + fx.capacity() * 6) * sizeof(double); }
+};
+
+// Grains cut into contiguous blocks, one per thread (dem/engine.hpp, "Determinism").
+struct Engine::Blocks {
+  std::vector<int> start;        // block b holds grains [start[b], start[b + 1])
+  std::vector<int> pair_i;       // first grain of each listed pair
+  std::vector<int> row_split;    // per grain: first pair of its row whose second grain lies in a
+                                 // later block (row_start[i + 1] when none)
+  std::vector<int> cross_start;  // block b's cross pairs are [cross_start[b], cross_start[b + 1])
+  // Cross pairs by second grain: (grain, cross index), sorted; block b's are
+  // [incoming_start[b], incoming_start[b + 1]).
+  std::vector<std::pair<int, int>> incoming;
+  std::vector<int> incoming_start;
+  std::size_t count() const { return start.size() - 1; }
+  std::size_t bytes() const {
+    return (start.capacity() + pair_i.capacity() + row_split.capacity() + cross_start.capacity() +
+            incoming_start.capacity()) *
+               sizeof(int) +
+           incoming.capacity() * sizeof(std::pair<int, int>);
+  }
 };
 
 class Engine::PairKernel {
@@ -86,128 +109,226 @@ class Engine::PairKernel {
 
 namespace {
 
+// The pair loop. One instance per step holds the raw arrays; pair() is the whole contact
+// computation of one listed pair, shared by both phases so that they give the same bits.
+template <class Normal, class Tangential, bool kRotation>
+class PairLoop {
+ public:
+  static constexpr bool kTorque = kRotation && !std::is_same_v<Tangential, NoFriction>;
+  static constexpr bool kHistory = std::is_same_v<Tangential, CundallHistory>;
+  static constexpr int kChunk = 128;
+
+  explicit PairLoop(Engine& e)
+      : x_(e.particles().x.data()),
+        y_(e.particles().y.data()),
+        z_(e.particles().z.data()),
+        vx_(e.particles().vx.data()),
+        vy_(e.particles().vy.data()),
+        vz_(e.particles().vz.data()),
+        wx_(e.particles().wx.data()),
+        wy_(e.particles().wy.data()),
+        wz_(e.particles().wz.data()),
+        rad_(e.particles().radius.data()),
+        im_(e.particles().inv_mass.data()),
+        sp_(e.particles().species.data()),
+        fx_(e.particles().fx.data()),
+        fy_(e.particles().fy.data()),
+        fz_(e.particles().fz.data()),
+        tx_(e.particles().tx.data()),
+        ty_(e.particles().ty.data()),
+        tz_(e.particles().tz.data()),
+        row_start_(e.row_start().data()),
+        pair_j_(e.pair_j().data()),
+        table_(&e.coefficients(0, 0)),
+        species_(int(e.scene().species.size())),
+        dt_(e.dt()),
+        kt_ratio_(e.scene().contact.tangential_stiffness_ratio),
+        pa_(e.pairs()),
+        blocks_(e.blocks()) {}
+
+  // Whether listed pair (i, j) overlaps (NaN positions count as touching, so they propagate to
+  // the blow-up check). Without contact a Cundall history is reset.
+  bool touching(int j, int k, double xi, double yi, double zi, double ri) {
+    const double dx = x_[j] - xi, dy = y_[j] - yi, dz = z_[j] - zi;
+    const double rs = ri + rad_[j];
+    const bool touch = !(dx * dx + dy * dy + dz * dz >= rs * rs);
+    if constexpr (kHistory) {
+      // Selected, not branched: the contact test is unpredictable in a dense bed.
+      pa_.hx[k] = select(touch, pa_.hx[k], 0.0);
+      pa_.hy[k] = select(touch, pa_.hy[k], 0.0);
+      pa_.hz[k] = select(touch, pa_.hz[k], 0.0);
+    }
+    return touch;
+  }
+
+  // Force on i (f) and n × F_t (t) of the touching listed pair k = (i, j).
+  void contact(int i, int j, int k, double xi, double yi, double zi, double ri, Vec3& f, Vec3& t) {
+    const double dx = x_[j] - xi, dy = y_[j] - yi, dz = z_[j] - zi;
+    const double rj = rad_[j];
+    const double d = root(dx * dx + dy * dy + dz * dz);
+    const double inv_d = 1.0 / d;
+    const Vec3 nrm{dx * inv_d, dy * inv_d, dz * inv_d};
+    Vec3 v_rel{vx_[j] - vx_[i], vy_[j] - vy_[i], vz_[j] - vz_[i]};
+    if constexpr (kRotation) {
+      const Vec3 w{ri * wx_[i] + rj * wx_[j], ri * wy_[i] + rj * wy_[j], ri * wz_[i] + rj * wz_[j]};
+      v_rel = v_rel - cross(w, nrm);
+    }
+    const PairCoefficients& c = table_[sp_[i] * species_ + sp_[j]];
+    Vec3 h;
+    if constexpr (kHistory) h = {pa_.hx[k], pa_.hy[k], pa_.hz[k]};
+    contact_force<Normal, Tangential, kRotation>(nrm, ri + rj - d, v_rel, c, im_[i] + im_[j], dt_,
+                                                 kt_ratio_, &h, f, t);
+    if constexpr (kHistory) {
+      pa_.hx[k] = h.x;
+      pa_.hy[k] = h.y;
+      pa_.hz[k] = h.z;
+    }
+  }
+
+  // Phase 1 of block b: its cross pairs into the cross arrays.
+  void cross_pairs(std::size_t b) {
+    const int lo = blocks_.start[b], hi = blocks_.start[b + 1];
+    const int* split = blocks_.row_split.data();
+    int c = blocks_.cross_start[b];
+    for (int i = lo; i < hi; ++i) {
+      const double xi = x_[i], yi = y_[i], zi = z_[i], ri = rad_[i];
+      for (int k = split[i]; k < row_start_[i + 1]; ++k, ++c) {
+        Vec3 f, t;
+        const int j = pair_j_[k];
+        if (touching(j, k, xi, yi, zi, ri)) contact(i, j, k, xi, yi, zi, ri, f, t);
+        pa_.fx[std::size_t(c)] = f.x;
+        pa_.fy[std::size_t(c)] = f.y;
+        pa_.fz[std::size_t(c)] = f.z;
+        if constexpr (kTorque) {
+          pa_.tx[std::size_t(c)] = t.x;
+          pa_.ty[std::size_t(c)] = t.y;
+          pa_.tz[std::size_t(c)] = t.z;
+        }
+      }
+    }
+  }
+
+  // Phase 2 of block b: every grain of the block gets its total pair force and torque, summed in
+  // the serial scatter order (incoming cross pairs, then in-block pairs in row order).
+  void block_forces(std::size_t b) {
+    const int lo = blocks_.start[b], hi = blocks_.start[b + 1];
+    const int* split = blocks_.row_split.data();
+    for (int i = lo; i < hi; ++i) {
+      fx_[i] = fy_[i] = fz_[i] = 0.0;
+      if constexpr (kRotation) tx_[i] = ty_[i] = tz_[i] = 0.0;
+    }
+    for (int q = blocks_.incoming_start[b]; q < blocks_.incoming_start[b + 1]; ++q) {
+      const auto [j, c] = blocks_.incoming[std::size_t(q)];
+      fx_[j] -= pa_.fx[std::size_t(c)];
+      fy_[j] -= pa_.fy[std::size_t(c)];
+      fz_[j] -= pa_.fz[std::size_t(c)];
+      if constexpr (kTorque) {
+        tx_[j] += pa_.tx[std::size_t(c)];
+        ty_[j] += pa_.ty[std::size_t(c)];
+        tz_[j] += pa_.tz[std::size_t(c)];
+      }
+    }
+    // The block's pairs as one flat range, in chunks: first the touching in-block pairs are
+    // listed without a branch (a dense bed lists ≈ 40 % non-touching pairs within the skin, and
+    // rows are short), then only those are computed. Sums go straight into the grains' arrays in
+    // ascending pair order, which is the serial order for every grain.
+    const int* pair_i = blocks_.pair_i.data();
+    const int kb = row_start_[lo], ke = row_start_[hi];
+    for (int k0 = kb; k0 < ke; k0 += kChunk) {
+      const int k1 = std::min(ke, k0 + kChunk);
+      int touch[kChunk];
+      int m = 0;
+      for (int k = k0; k < k1; ++k) {
+        const int i = pair_i[k];
+        touch[m] = k;
+        m += touching(pair_j_[k], k, x_[i], y_[i], z_[i], rad_[i]) & (k < split[i]);
+      }
+      for (int q = 0; q < m; ++q) {
+        const int k = touch[q];
+        const int i = pair_i[k], j = pair_j_[k];
+        Vec3 f, t;
+        contact(i, j, k, x_[i], y_[i], z_[i], rad_[i], f, t);
+        fx_[i] += f.x;
+        fy_[i] += f.y;
+        fz_[i] += f.z;
+        fx_[j] -= f.x;
+        fy_[j] -= f.y;
+        fz_[j] -= f.z;
+        if constexpr (kTorque) {
+          tx_[i] += t.x;
+          ty_[i] += t.y;
+          tz_[i] += t.z;
+          tx_[j] += t.x;
+          ty_[j] += t.y;
+          tz_[j] += t.z;
+        }
+      }
+    }
+    // Each row's cross pairs come last in its row; no later in-block pair touches grain i again.
+    int c = blocks_.cross_start[b];
+    for (int i = lo; i < hi; ++i) {
+      for (int k = split[i]; k < row_start_[i + 1]; ++k, ++c) {
+        fx_[i] += pa_.fx[std::size_t(c)];
+        fy_[i] += pa_.fy[std::size_t(c)];
+        fz_[i] += pa_.fz[std::size_t(c)];
+        if constexpr (kTorque) {
+          tx_[i] += pa_.tx[std::size_t(c)];
+          ty_[i] += pa_.ty[std::size_t(c)];
+          tz_[i] += pa_.tz[std::size_t(c)];
+        }
+      }
+      if constexpr (kRotation) {
+        const double ri = rad_[i];
+        tx_[i] *= ri;
+        ty_[i] *= ri;
+        tz_[i] *= ri;
+      }
+    }
+  }
+
+ private:
+  const double* __restrict x_;
+  const double* __restrict y_;
+  const double* __restrict z_;
+  const double* __restrict vx_;
+  const double* __restrict vy_;
+  const double* __restrict vz_;
+  const double* __restrict wx_;
+  const double* __restrict wy_;
+  const double* __restrict wz_;
+  const double* __restrict rad_;
+  const double* __restrict im_;
+  const int* __restrict sp_;
+  double* __restrict fx_;
+  double* __restrict fy_;
+  double* __restrict fz_;
+  double* __restrict tx_;
+  double* __restrict ty_;
+  double* __restrict tz_;
+  const int* __restrict row_start_;
+  const int* __restrict pair_j_;
+  const PairCoefficients* __restrict table_;
+  int species_;
+  double dt_;
+  double kt_ratio_;
+  Engine::PairArrays& pa_;
+  const Engine::Blocks& blocks_;
+};
+
 template <class Normal, class Tangential, bool kRotation>
 class PairKernelImpl final : public Engine::PairKernel {
  public:
   void pair_forces(Engine& e) override {
-    Particles& p = e.particles();
-    Engine::PairArrays& pa = e.pairs();
-    const auto& row_start = e.row_start();
-    const auto& pair_j = e.pair_j();
-    const int n = int(p.size());
-    const double dt = e.dt();
-    const double kt_ratio = e.scene().contact.tangential_stiffness_ratio;
-    const double* x = p.x.data();
-    const double* y = p.y.data();
-    const double* z = p.z.data();
-    const double* vx = p.vx.data();
-    const double* vy = p.vy.data();
-    const double* vz = p.vz.data();
-    const double* wx = p.wx.data();
-    const double* wy = p.wy.data();
-    const double* wz = p.wz.data();
-    const double* rad = p.radius.data();
-    const double* im = p.inv_mass.data();
-    const int* sp = p.species.data();
-    double* pfx = pa.fx.data();
-    double* pfy = pa.fy.data();
-    double* pfz = pa.fz.data();
-    double* ptx = pa.tx.data();
-    double* pty = pa.ty.data();
-    double* ptz = pa.tz.data();
-    // Phase 1: every listed pair independently (no shared writes).
-#pragma omp parallel for schedule(static) num_threads(e.threads())
-    for (int i = 0; i < n; ++i) {
-      const double xi = x[i], yi = y[i], zi = z[i], ri = rad[i];
-      for (int k = row_start[i]; k < row_start[i + 1]; ++k) {
-        const int j = pair_j[k];
-        const double dx = x[j] - xi, dy = y[j] - yi, dz = z[j] - zi;
-        const double d2 = dx * dx + dy * dy + dz * dz;
-        const double rs = ri + rad[j];
-        if (d2 >= rs * rs) {
-          pfx[k] = pfy[k] = pfz[k] = 0.0;
-          if constexpr (kRotation && !std::is_same_v<Tangential, NoFriction>) {
-            ptx[k] = pty[k] = ptz[k] = 0.0;
-          }
-          if constexpr (std::is_same_v<Tangential, CundallHistory>) {
-            pa.hx[k] = pa.hy[k] = pa.hz[k] = 0.0;
-          }
-          continue;
-        }
-        const double d = std::sqrt(d2);
-        const double inv_d = 1.0 / d;
-        const Vec3 nrm{dx * inv_d, dy * inv_d, dz * inv_d};
-        Vec3 v_rel{vx[j] - vx[i], vy[j] - vy[i], vz[j] - vz[i]};
-        if constexpr (kRotation) {
-          const Vec3 w{ri * wx[i] + rad[j] * wx[j], ri * wy[i] + rad[j] * wy[j],
-                       ri * wz[i] + rad[j] * wz[j]};
-          v_rel = v_rel - cross(w, nrm);
-        }
-        const PairCoefficients& c = e.coefficients(sp[i], sp[j]);
-        Vec3 f, t;
-        Vec3 h;
-        if constexpr (std::is_same_v<Tangential, CundallHistory>)
-          h = {pa.hx[k], pa.hy[k], pa.hz[k]};
-        contact_force<Normal, Tangential, kRotation>(nrm, rs - d, v_rel, c, im[i] + im[j], dt,
-                                                     kt_ratio, &h, f, t);
-        pfx[k] = f.x;
-        pfy[k] = f.y;
-        pfz[k] = f.z;
-        if constexpr (kRotation && !std::is_same_v<Tangential, NoFriction>) {
-          ptx[k] = t.x;
-          pty[k] = t.y;
-          ptz[k] = t.z;
-        }
-        if constexpr (std::is_same_v<Tangential, CundallHistory>) {
-          pa.hx[k] = h.x;
-          pa.hy[k] = h.y;
-          pa.hz[k] = h.z;
-        }
-      }
+    PairLoop<Normal, Tangential, kRotation> loop(e);
+    const int blocks = int(e.blocks().count());
+    if (blocks == 1) {
+      loop.block_forces(0);  // serial: no cross pairs, no OpenMP region
+      return;
     }
-    // Phase 2: every grain sums its pairs in a fixed order (its row, then its column).
-    double* fx = p.fx.data();
-    double* fy = p.fy.data();
-    double* fz = p.fz.data();
-    double* tx = p.tx.data();
-    double* ty = p.ty.data();
-    double* tz = p.tz.data();
-    const int* col_start = e.col_start_data();
-    const int* col_pairs = e.col_pairs_data();
-#pragma omp parallel for schedule(static) num_threads(e.threads())
-    for (int i = 0; i < n; ++i) {
-      double sx = 0.0, sy = 0.0, sz = 0.0, ux = 0.0, uy = 0.0, uz = 0.0;
-      for (int k = row_start[i]; k < row_start[i + 1]; ++k) {
-        sx += pfx[k];
-        sy += pfy[k];
-        sz += pfz[k];
-        if constexpr (kRotation && !std::is_same_v<Tangential, NoFriction>) {
-          ux += ptx[k];
-          uy += pty[k];
-          uz += ptz[k];
-        }
-      }
-      for (int c = col_start[i]; c < col_start[i + 1]; ++c) {
-        const int k = col_pairs[c];
-        sx -= pfx[k];
-        sy -= pfy[k];
-        sz -= pfz[k];
-        if constexpr (kRotation && !std::is_same_v<Tangential, NoFriction>) {
-          ux += ptx[k];
-          uy += pty[k];
-          uz += ptz[k];
-        }
-      }
-      fx[i] = sx;
-      fy[i] = sy;
-      fz[i] = sz;
-      if constexpr (kRotation) {
-        const double r = rad[i];
-        tx[i] = r * ux;
-        ty[i] = r * uy;
-        tz[i] = r * uz;
-      }
-    }
+#pragma omp parallel for schedule(static, 1) num_threads(e.threads())
+    for (int b = 0; b < blocks; ++b) loop.cross_pairs(std::size_t(b));
+#pragma omp parallel for schedule(static, 1) num_threads(e.threads())
+    for (int b = 0; b < blocks; ++b) loop.block_forces(std::size_t(b));
   }
 };
 
@@ -249,6 +370,7 @@ Engine::Engine(const Scene& scene, Particles particles, const EngineOptions& opt
     walls_.push_back({"wall_y_high", {0, box[1], 0}, {0, -1, 0}});
   }
   pairs_ = std::make_unique<PairArrays>();
+  blocks_ = std::make_unique<Blocks>();
   pairs_->history = scene_.contact.tangential == TangentialModel::cundall;
   dispatch_contact_model(
       scene_.contact.normal, scene_.contact.tangential, scene_.contact.rotation,
@@ -260,7 +382,12 @@ Engine::Engine(const Scene& scene, Particles particles, const EngineOptions& opt
     if (row.kind == EffectKind::kernel) {
       kernel_effects_.push_back(row.name);
     } else if (row.make && row.assembled_by_engine) {
-      for (auto& effect : row.make(scene_, *this)) add_effect(std::move(effect));
+      for (auto& effect : row.make(scene_, *this)) {
+        // Gravity stays a listed body force (and is applied by compute_forces), but in step() it
+        // is added inside the closing kick: one pass over the grains instead of two.
+        if (row.name == std::string_view("Gravity")) gravity_effect_ = effect.get();
+        add_effect(std::move(effect));
+      }
     }
   }
 }
@@ -317,9 +444,11 @@ void Engine::step() {
   kernel_->pair_forces(*this);
   run_phase(Phase::pair_forces);
   run_phase(Phase::wall_forces);
-  run_phase(Phase::body_forces);
+  for (Effect* e : phase_effects_[int(Phase::body_forces)]) {
+    if (e != gravity_effect_) e->apply(*this);
+  }
   run_phase(Phase::intruder_forces);
-  kick();
+  kick();  // adds gravity (fused) before the half kick
   run_phase(Phase::kick);
   run_phase(Phase::intruder_dynamics);
   run_phase(Phase::record);
@@ -363,12 +492,29 @@ void Engine::kick_drift() {
 }
 
 void Engine::kick() {
+  if (gravity_effect_ != nullptr) {
+    const auto& g = scene_.gravity->acceleration_m_s2;
+    kick_with<true>(g[0], g[1], g[2]);
+  } else {
+    kick_with<false>(0.0, 0.0, 0.0);
+  }
+}
+
+// The closing half kick, with gravity folded in: F += m g (the same sum, in the same place per
+// grain, as the Gravity effect would make) then v += dt/2 · F/m. Without gravity F is untouched.
+template <bool Gravity>
+void Engine::kick_with(double gx, double gy, double gz) {
   const int n = int(p_.size());
   const double h = 0.5 * options_.dt_s;
   const bool rot = scene_.contact.rotation;
   Particles& p = p_;
 #pragma omp parallel for schedule(static) num_threads(threads_)
   for (int i = 0; i < n; ++i) {
+    if constexpr (Gravity) {
+      p.fx[i] += p.mass[i] * gx;
+      p.fy[i] += p.mass[i] * gy;
+      p.fz[i] += p.mass[i] * gz;
+    }
     const double a = h * p.inv_mass[i];
     p.vx[i] += a * p.fx[i];
     p.vy[i] += a * p.fy[i];
@@ -389,10 +535,9 @@ void Engine::build_neighbours() {
   max_displacement2_ = 0.0;
   if (n == 0) {
     row_start_.assign(1, 0);
-    col_start_.assign(1, 0);
     pair_j_.clear();
-    col_pairs_.clear();
-    pairs_->resize(0);
+    pairs_->resize_history(0);
+    build_blocks();
     return;
   }
   double r_max = 0.0;
@@ -509,16 +654,8 @@ void Engine::build_neighbours() {
     pair_j_.insert(pair_j_.end(), candidates.begin(), candidates.end());
     row_start_[i + 1] = int(pair_j_.size());
   }
-  // Transpose: for each grain, the pairs where it is the second member, in pair order.
-  col_start_.assign(n + 1, 0);
-  for (int j : pair_j_) ++col_start_[j + 1];
-  for (int i = 0; i < n; ++i) col_start_[i + 1] += col_start_[i];
-  col_pairs_.resize(pair_j_.size());
-  {
-    std::vector<int> fill(col_start_.begin(), col_start_.end() - 1);
-    for (int k = 0; k < int(pair_j_.size()); ++k) col_pairs_[fill[pair_j_[k]]++] = k;
-  }
-  pairs_->resize(pair_j_.size());
+  pairs_->resize_history(pair_j_.size());
+  build_blocks();
   if (!carried.empty()) {
     for (int i = 0; i < n; ++i) {
       for (int k = row_start_[i]; k < row_start_[i + 1]; ++k) {
@@ -538,6 +675,51 @@ void Engine::build_neighbours() {
   x0_ = p_.x;
   y0_ = p_.y;
   z0_ = p_.z;
+}
+
+void Engine::build_blocks() {
+  Blocks& b = *blocks_;
+  const int n = int(p_.size());
+  const int count = std::max(1, std::min(threads_, n));
+  // Boundaries balance the work: listed pairs plus a constant per grain (its own update).
+  b.start.assign(std::size_t(count) + 1, n);
+  b.start[0] = 0;
+  const double total = double(pair_j_.size()) + 2.0 * n;
+  for (int blk = 1, i = 0; blk < count; ++blk) {
+    const double target = total * blk / count;
+    while (i < n && double(row_start_[i]) + 2.0 * i < target) ++i;
+    b.start[std::size_t(blk)] = i;
+  }
+  b.row_split.resize(std::size_t(n));
+  b.pair_i.resize(pair_j_.size());
+  for (int i = 0; i < n; ++i) {
+    std::fill(b.pair_i.begin() + row_start_[i], b.pair_i.begin() + row_start_[i + 1], i);
+  }
+  b.cross_start.assign(std::size_t(count) + 1, 0);
+  b.incoming.clear();
+  int cross = 0;
+  for (int blk = 0; blk < count; ++blk) {
+    const int hi = b.start[std::size_t(blk) + 1];
+    b.cross_start[std::size_t(blk)] = cross;
+    for (int i = b.start[std::size_t(blk)]; i < hi; ++i) {
+      const int* row = pair_j_.data() + row_start_[i];
+      const int* end = pair_j_.data() + row_start_[i + 1];
+      const int* split = std::lower_bound(row, end, hi);
+      b.row_split[std::size_t(i)] = int(split - pair_j_.data());
+      for (const int* k = split; k < end; ++k) b.incoming.emplace_back(*k, cross++);
+    }
+  }
+  b.cross_start[std::size_t(count)] = cross;
+  // By second grain, and for one grain by cross index (= ascending first grain).
+  std::sort(b.incoming.begin(), b.incoming.end());
+  b.incoming_start.resize(std::size_t(count) + 1);
+  for (int blk = 0; blk <= count; ++blk) {
+    const int lo = blk < count ? b.start[std::size_t(blk)] : n;
+    b.incoming_start[std::size_t(blk)] =
+        int(std::lower_bound(b.incoming.begin(), b.incoming.end(), std::pair<int, int>(lo, -1)) -
+            b.incoming.begin());
+  }
+  pairs_->resize_cross(std::size_t(cross));
 }
 
 void Engine::check_safety() {
@@ -626,8 +808,14 @@ double Engine::max_overlap_over_radius() const {
 
 int Engine::contacts() const {
   int count = 0;
-  for (std::size_t k = 0; k < pair_j_.size(); ++k) {
-    count += pairs_->fx[k] != 0.0 || pairs_->fy[k] != 0.0 || pairs_->fz[k] != 0.0;
+  const int n = int(p_.size());
+  for (int i = 0; i < n && !row_start_.empty(); ++i) {
+    for (int k = row_start_[i]; k < row_start_[i + 1]; ++k) {
+      const int j = pair_j_[k];
+      const double dx = p_.x[j] - p_.x[i], dy = p_.y[j] - p_.y[i], dz = p_.z[j] - p_.z[i];
+      const double rs = p_.radius[i] + p_.radius[j];
+      count += dx * dx + dy * dy + dz * dz < rs * rs;
+    }
   }
   return count;
 }
@@ -652,12 +840,11 @@ Vec3 Engine::wall_normal_force(int wall) const {
 
 std::size_t Engine::memory_bytes() const {
   std::size_t bytes = p_.size() * p_.bytes_per_particle();
-  bytes +=
-      (row_start_.capacity() + pair_j_.capacity() + col_start_.capacity() + col_pairs_.capacity() +
-       cell_of_.capacity() + cell_order_.capacity() + cell_start_.capacity()) *
-      sizeof(int);
+  bytes += (row_start_.capacity() + pair_j_.capacity() + cell_of_.capacity() +
+            cell_order_.capacity() + cell_start_.capacity()) *
+           sizeof(int);
   bytes += (x0_.capacity() * 3) * sizeof(double);
-  bytes += pairs_->bytes();
+  bytes += pairs_->bytes() + blocks_->bytes();
   for (const auto& e : effects_) bytes += e->bytes();
   return bytes;
 }

@@ -3,10 +3,14 @@
 // translation and rotation, and the effects a scene declares, assembled once into the fixed phases
 // of dem/step.hpp.
 //
-// Determinism: every parallel loop writes only its own elements (per pair into the pair array, then
-// per grain summing its pairs in a fixed order), and every reduction that feeds back into the
-// dynamics is either a max or done serially, so results are bit-for-bit the same for any number of
-// OpenMP threads. The cost is the pair array (6 doubles per listed pair) and a second pass over it.
+// Determinism: the pair forces are summed into each grain in one fixed order whatever the number
+// of OpenMP threads (per grain: zero, then its pairs as the second member in ascending first index,
+// then its own row in ascending second index; the order of a serial Newton's-third-law scatter).
+// With T threads the grains are cut into T contiguous blocks (sorted by cell, so a block is a slab
+// of the bed); pairs whose second grain lies in a later block are computed first into a small
+// cross-pair array, then every block scatters its own pairs and adds the cross pairs at the
+// position the serial order puts them. Results are bit-for-bit the same for any number of threads;
+// the cost is that array (the pairs crossing a block boundary) and one barrier per step.
 #include <cstdint>
 #include <memory>
 #include <stdexcept>
@@ -99,6 +103,7 @@ class Engine {
   std::int64_t steps() const { return steps_; }
   std::int64_t neighbour_builds() const { return builds_; }
   std::size_t listed_pairs() const { return pair_j_.size(); }
+  double skin() const { return options_.skin_m; }
   bool rotation() const { return scene_.contact.rotation; }
   const PairCoefficients& coefficients(int si, int sj) const {
     return pair_table_[std::size_t(si) * species_count_ + std::size_t(sj)];
@@ -110,7 +115,7 @@ class Engine {
   double elastic_energy() const;           // Σ 2/5 k δ^{5/2} (Hertz) or 1/2 k δ² (linear)
   double gravitational_energy() const;     // −Σ m g·x (0 without gravity)
   double max_overlap_over_radius() const;  // over grain pairs and walls
-  int contacts() const;                    // grain pairs in contact
+  int contacts() const;                    // grain pairs overlapping (δ > 0)
   Vec3 wall_normal_force(int wall) const;  // elastic + damping normal force of one wall
   std::size_t memory_bytes() const;
 
@@ -122,17 +127,20 @@ class Engine {
   // Internals shared with the kernel variants (dem/engine.cpp).
   struct PairArrays;
   class PairKernel;
+  struct Blocks;
   PairArrays& pairs() { return *pairs_; }
+  const Blocks& blocks() const { return *blocks_; }
   const std::vector<int>& row_start() const { return row_start_; }
   const std::vector<int>& pair_j() const { return pair_j_; }
-  const int* col_start_data() const { return col_start_.data(); }
-  const int* col_pairs_data() const { return col_pairs_.data(); }
 
  private:
   void build_neighbours();
+  void build_blocks();
   void run_phase(Phase phase);
   void kick_drift();
   void kick();
+  template <bool Gravity>
+  void kick_with(double gx, double gy, double gz);
   void check_safety();
 
   Scene scene_;
@@ -145,10 +153,10 @@ class Engine {
   std::vector<std::string> kernel_effects_;
   std::vector<std::unique_ptr<Effect>> effects_;
   std::vector<std::vector<Effect*>> phase_effects_;
+  const Effect* gravity_effect_ = nullptr;  // applied inside kick() during step()
 
-  // Neighbour lists: half list in CSR form (row i holds j > i), and its transpose (pair indices
-  // where the grain is the second member).
-  std::vector<int> row_start_, pair_j_, col_start_, col_pairs_;
+  // Neighbour list: half list in CSR form (row i holds j > i, ascending).
+  std::vector<int> row_start_, pair_j_;
   std::vector<double> x0_, y0_, z0_;
   std::vector<int> cell_of_, cell_start_, cell_order_;
   double cell_size_ = 0.0;
@@ -157,6 +165,7 @@ class Engine {
   bool force_rebuild_ = true;
   std::int64_t builds_ = 0;
   std::unique_ptr<PairArrays> pairs_;
+  std::unique_ptr<Blocks> blocks_;
 
   std::unique_ptr<PairKernel> kernel_;
   int threads_ = 1;

@@ -365,7 +365,7 @@ struct SwimmerState {
   SwimmerModel model;
   BodyContactFn contacts;
   double z = 0.0;
-  Vec3 com;              // lab position of the centre of mass (z fixed)
+  Vec3 com;              // lab position of the centre of mass (z fixed unless free_depth)
   Vec3 velocity;         // of the centre of mass
   double heading = 0.0;  // body frame angle
   double heading_rate = 0.0;
@@ -378,6 +378,8 @@ struct SwimmerState {
   bool have_last = false;
   double interval = 1e-3, next_sample = 0.0;
   bool record_torques = true;
+  bool free_depth = false;
+  double gravity_z = 0.0;  // the declared gravity's vertical component (0 when absent)
   SwimmerRecord record;
 
   SwimmerState(const Scene& scene, const SwimmerSettings& s, double surface_z)
@@ -387,6 +389,10 @@ struct SwimmerState {
     com = {s.start_x_m > 0.0 ? s.start_x_m : 0.5 * box[0], 0.5 * box[1], z};
     for (int k = 0; k < model.segments(); ++k) total_mass += model.mass(k);
     interval = scene.recorders.interval_s;
+    free_depth = s.free_depth;
+    if (scene.gravity && scene.gravity->acceleration_m_s2.size() == 3) {
+      gravity_z = scene.gravity->acceleration_m_s2[2];
+    }
     record_torques = scene.recorders.joint_torques;
     record.wave_speed_m_s = model.wave_speed();
     record.lambda_m = model.lambda();
@@ -484,6 +490,7 @@ class SwimmerDynamics final : public Effect {
       s.record.times_s.push_back(e.time());
       s.record.x_m.push_back(s.com.x);
       s.record.y_m.push_back(s.com.y);
+      s.record.z_m.push_back(s.com.z);
       s.record.heading_rad.push_back(s.heading);
       if (s.record_torques && s.have_last) {
         std::vector<double> row(std::size_t(n) + 1, 0.0);
@@ -513,11 +520,20 @@ class SwimmerDynamics final : public Effect {
       s.last_omega[k] = s.boxes[k].angular_velocity.z;
     }
     s.have_last = true;
-    // Symplectic Euler for the free planar motion (depth fixed).
+    // Symplectic Euler for the free planar motion, and the vertical when the depth is free (the
+    // body stays level: no pitch or roll).
     s.velocity.x += dt * f_total.x / s.total_mass;
     s.velocity.y += dt * f_total.y / s.total_mass;
     s.com.x += dt * s.velocity.x;
     s.com.y += dt * s.velocity.y;
+    if (s.free_depth) {
+      s.velocity.z += dt * (f_total.z / s.total_mass + s.gravity_z);
+      s.com.z += dt * s.velocity.z;
+      if (s.com.z - 0.5 * s.segment_height < 0.0) {
+        throw BlowUp("the free swimmer reached the floor (z = " + std::to_string(s.com.z) +
+                     " m); body-wall contacts are not modelled");
+      }
+    }
     s.angular_momentum += dt * tau;
     s.heading += dt * s.heading_rate;
   }

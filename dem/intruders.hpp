@@ -50,6 +50,7 @@ const RodRecord& rod_record(const Effect& rod_effect);
 struct SwimmerRecord {
   std::vector<double> times_s;
   std::vector<double> x_m, y_m, heading_rad;  // centre of mass and heading
+  std::vector<double> z_m;                    // centre-of-mass height (constant unless free)
   core::Field torque;                         // joint torques over (s, t), core::kTorqueSign
   double wave_speed_m_s = 0.0;                // v_w = λ f
   double lambda_m = 0.0;

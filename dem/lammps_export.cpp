@@ -2,6 +2,7 @@
 // digits, so the exported scene is the scene, not a rounded copy of it.
 #include "dem/lammps_export.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -19,6 +20,22 @@ namespace {
 
 std::string num(double v) {
   return fmt::format("{:.17g}", v);
+}
+
+// LAMMPS IDs (groups, fixes, computes, variables, regions) allow letters, digits and '_' only:
+// other characters become '_', and species IDs carry their type number so they stay distinct.
+std::string lammps_id(const std::string& name) {
+  std::string out = name;
+  for (char& c : out) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') c = '_';
+  }
+  return out;
+}
+std::string species_id(const Scene& scene, std::size_t a) {
+  // Appended piecewise: GCC 12 gives a false -Wrestrict on "literal" + std::string.
+  std::string id = fmt::format("t{}_", a + 1);
+  id += lammps_id(scene.species[a].name);
+  return id;
 }
 
 double sphere_mass(double r, double density) {
@@ -233,7 +250,8 @@ LammpsDeck make_lammps_deck(const Scene& scene, Particles grains,
   in << "processors * * 1\n";
   in << "read_data data.bed\n\n";
   for (std::size_t a = 0; a < ns; ++a) {
-    in << "group " << scene.species[a].name << " type " << (a + 1) << "\n";
+    in << "group " << species_id(scene, a) << " type " << (a + 1) << "  # " << scene.species[a].name
+       << "\n";
   }
   in << "neighbor " << num(scene_skin(scene)) << " bin\nneigh_modify delay 0 every 1 check yes\n\n";
 
@@ -264,20 +282,20 @@ LammpsDeck make_lammps_deck(const Scene& scene, Particles grains,
   for (std::size_t a = 0; a < ns; ++a) {
     const auto& sp = scene.species[a];
     const PairCoefficients wc{sp.k, sp.g_n, ct.wall_mu};
+    const std::string g = species_id(scene, a);
     const auto c = contact_for(scene, wc, r[a], m[a], 1.0 / m[a], dt, ref, false);
     const std::string args = model_args(scene, c, false);
     if (ct.walls_x) {
-      in << "fix wall_x_" << sp.name << " " << sp.name << " wall/gran granular " << args
-         << " xplane 0 " << num(box[0]) << "\n";
+      in << "fix wall_x_" << g << " " << g << " wall/gran granular " << args << " xplane 0 "
+         << num(box[0]) << "\n";
     }
     if (ct.walls_y) {
-      in << "fix wall_y_" << sp.name << " " << sp.name << " wall/gran granular " << args
-         << " yplane 0 " << num(box[1]) << "\n";
+      in << "fix wall_y_" << g << " " << g << " wall/gran granular " << args << " yplane 0 "
+         << num(box[1]) << "\n";
     }
     if (ct.floor || ct.ceiling) {
-      in << "fix wall_z_" << sp.name << " " << sp.name << " wall/gran granular " << args
-         << " zplane " << (ct.floor ? "0" : "NULL") << " " << (ct.ceiling ? num(box[2]) : "NULL")
-         << "\n";
+      in << "fix wall_z_" << g << " " << g << " wall/gran granular " << args << " zplane "
+         << (ct.floor ? "0" : "NULL") << " " << (ct.ceiling ? num(box[2]) : "NULL") << "\n";
     }
   }
 
@@ -296,7 +314,7 @@ LammpsDeck make_lammps_deck(const Scene& scene, Particles grains,
   for (std::size_t k = 0; k < scene.intruders.size(); ++k) {
     const auto& rod = scene.intruders[k];
     const BodyBox& b = boxes[k];
-    const std::string n = "rod_" + rod.name;
+    const std::string n = "rod_" + lammps_id(rod.name);
     in << "\n# intruder '" << rod.name << "': " << num(rod.size_m[0]) << " x " << num(rod.size_m[1])
        << " x " << num(rod.size_m[2]) << " m, psi = " << num(rod.psi_deg) << " deg, centre ("
        << num(b.centre.x) << ", " << num(b.centre.y) << ", " << num(b.centre.z) << ") m at t = 0, "
@@ -316,11 +334,12 @@ LammpsDeck make_lammps_deck(const Scene& scene, Particles grains,
       const auto& sp = scene.species[a];
       const PairCoefficients bc{sp.k, sp.g_n, scene.contact.body_mu};
       const auto c = contact_for(scene, bc, r[a], m[a], 1.0 / m[a], dt, ref, true);
-      const std::string f = n + "_" + sp.name;
-      in << "fix " << f << " " << sp.name << " wall/gran/region granular "
-         << model_args(scene, c, true) << " region " << n << " contacts\n";
-      in << "compute " << f << "_f " << sp.name << " reduce sum f_" << f << "[2] f_" << f
-         << "[3] f_" << f << "[4]\n";
+      const std::string g = species_id(scene, a);
+      const std::string f = n + "_" + g;
+      in << "fix " << f << " " << g << " wall/gran/region granular " << model_args(scene, c, true)
+         << " region " << n << " contacts\n";
+      in << "compute " << f << "_f " << g << " reduce sum f_" << f << "[2] f_" << f << "[3] f_" << f
+         << "[4]\n";
       sum_x += "-c_" + f + "_f[1]";
       sum_y += "-c_" + f + "_f[2]";
       sum_z += "-c_" + f + "_f[3]";

@@ -64,6 +64,48 @@ SeriesMean block_mean(const std::vector<double>& times_s, const std::vector<doub
   return m;
 }
 
+SeriesMean paired_block_difference(const std::vector<double>& times_a, const std::vector<double>& a,
+                                   const std::vector<double>& times_b, const std::vector<double>& b,
+                                   double from_s, int blocks) {
+  SeriesMean m;
+  if (times_a.empty() || times_b.empty() || blocks < 1) return m;
+  const double end = std::min(times_a.back(), times_b.back());
+  if (!(end > from_s)) return m;
+  const double width = (end - from_s) / blocks;
+  // Mean of one series over window k (the last window includes its end).
+  auto window_mean = [&](const std::vector<double>& t, const std::vector<double>& v, int k,
+                         int& count) {
+    const double lo = from_s + k * width, hi = k + 1 == blocks ? end : lo + width;
+    double sum = 0.0;
+    count = 0;
+    for (std::size_t i = 0; i < t.size() && i < v.size(); ++i) {
+      if (t[i] >= lo && (t[i] < hi || (k + 1 == blocks && t[i] <= hi))) {
+        sum += v[i];
+        ++count;
+      }
+    }
+    return count > 0 ? sum / count : 0.0;
+  };
+  std::vector<double> d;
+  for (int k = 0; k < blocks; ++k) {
+    int na = 0, nb = 0;
+    const double ma = window_mean(times_a, a, k, na), mb = window_mean(times_b, b, k, nb);
+    if (na == 0 || nb == 0) continue;
+    d.push_back(ma - mb);
+    m.samples += na;
+  }
+  m.blocks = int(d.size());
+  if (d.empty()) return m;
+  for (double x : d) m.mean += x;
+  m.mean /= double(d.size());
+  if (d.size() < 2) return m;
+  double var = 0.0;
+  for (double x : d) var += (x - m.mean) * (x - m.mean);
+  var /= double(d.size() - 1);
+  m.standard_error = std::sqrt(var / double(d.size()));
+  return m;
+}
+
 void read_ave_time_file(const std::filesystem::path& path, double dt_s,
                         std::vector<double>& times_s, std::vector<Vec3>& forces_n) {
   std::ifstream in(path);

@@ -23,6 +23,14 @@ struct SeriesMean {
 SeriesMean block_mean(const std::vector<double>& times_s, const std::vector<double>& values,
                       double from_s, int blocks = 10);
 
+// Mean of a − b over t ≥ from_s, paired by time: both series are averaged over the same `blocks`
+// equal windows of time and the error comes from the spread of the per-window differences, so a
+// trend the two runs share (the drag rising as the rod nears the far wall) is not counted as
+// noise, as it is in the error of each block_mean. The series may be sampled at different times.
+SeriesMean paired_block_difference(const std::vector<double>& times_a, const std::vector<double>& a,
+                                   const std::vector<double>& times_b, const std::vector<double>& b,
+                                   double from_s, int blocks = 10);
+
 struct LammpsRun {
   Scene scene;       // the exported scene (DIR/scene.toml)
   RunResult result;  // intruders (forces, mean over the second half), dt, steps, particles

@@ -150,7 +150,7 @@ struct IntruderSettings {
 };
 
 // [swimmer]: a chain of box segments in the horizontal plane whose joint angles follow the wave;
-// its position and heading are free (Newton–Euler from the grain forces), its depth fixed.
+// its position and heading are free (Newton–Euler from the grain forces), its depth fixed or free.
 struct SwimmerSettings {
   std::string name = "swimmer";
   int segments = 10;
@@ -165,6 +165,7 @@ struct SwimmerSettings {
   double f_hz = 2.0;
   double beta0_rad = 0.0;  // robot form amplitude; 0: from a_over_lambda (2π A/λ · 2 sin(πξ/N))
   double depth_m = 0.03;
+  bool free_depth = false;   // true: vertical motion from the grain forces and gravity
   double start_x_m = 0.0;    // 0: middle of the box
   double ramp_cycles = 0.5;  // the wave amplitude ramps up over this many cycles
   template <class V>
@@ -181,7 +182,8 @@ struct SwimmerSettings {
     v("xi", xi, "number of waves on the body");
     v("f_hz", f_hz, "undulation frequency (Hz)");
     v("beta0_rad", beta0_rad, "robot joint amplitude (0: from a_over_lambda)");
-    v("depth_m", depth_m, "depth of the body axis below the bed surface (m)");
+    v("depth_m", depth_m, "depth of the body axis below the bed surface (m; at t = 0 if free)");
+    v("free_depth", free_depth, "depth free (vertical Newton from grain forces and gravity)");
     v("start_x_m", start_x_m, "x of the centre of mass at t = 0 (0: middle of the box)");
     v("ramp_cycles", ramp_cycles, "cycles over which the wave amplitude ramps up");
   }

@@ -110,6 +110,7 @@ RunResult run_scene_on(const Scene& scene, Particles grains, const RunOptions& o
     s.x_m = sw->x_m;
     s.y_m = sw->y_m;
     s.heading_rad = sw->heading_rad;
+    s.z_m = sw->z_m;
     s.torque = sw->torque;
     result.swimmer = std::move(s);
   }
@@ -164,6 +165,7 @@ void write_run(const std::filesystem::path& path, const Scene& scene, const RunR
     core::write_vector(h5, "/dem/swimmer/times_s", s.times_s, "s");
     core::write_vector(h5, "/dem/swimmer/x_m", s.x_m, "m");
     core::write_vector(h5, "/dem/swimmer/y_m", s.y_m, "m");
+    core::write_vector(h5, "/dem/swimmer/z_m", s.z_m, "m");
     core::write_vector(h5, "/dem/swimmer/heading_rad", s.heading_rad, "rad");
     h5.ensure_group("/model/dem");
     core::write_field(h5, "/model/dem", s.torque);

@@ -37,7 +37,8 @@ struct SwimmerSummary {
   double wave_speed_m_s = 0.0;
   double lambda_m = 0.0;
   std::vector<double> times_s, x_m, y_m, heading_rad;
-  core::Field torque;  // joint torques over (s, t), core::kTorqueSign
+  std::vector<double> z_m;  // centre-of-mass height (constant unless free_depth)
+  core::Field torque;       // joint torques over (s, t), core::kTorqueSign
 };
 
 struct RunResult {

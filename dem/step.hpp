@@ -10,11 +10,13 @@
 //                        and Verlet lists, carry the Cundall history over to the new pair list
 //     intruder_motion    prescribed bodies move (rod), the swimmer takes its shape at t + dt
 //     pair_forces        grain–grain contacts, one kernel variant chosen at set-up:
-//                        per pair in parallel into a pair array, then per grain in a fixed order
+//                        both grains of a pair at once, summed in one fixed order for any
+//                        number of threads (dem/engine.hpp, "Determinism")
 //     wall_forces        container planes (each declared wall)
-//     body_forces        gravity (declared)
+//     body_forces        gravity (declared); step() adds it inside the kick loop below (one
+//                        pass over the grains), compute_forces() applies it here
 //     intruder_forces    grain–body contacts (declared intruders, swimmer)
-//     kick               v += dt/2 · F/m, ω += dt/2 · T/I
+//     kick               F += m g (gravity declared), v += dt/2 · F/m, ω += dt/2 · T/I
 //     intruder_dynamics  swimmer Newton–Euler (free position and heading), joint torques
 //     record             recorders (declared), at their own intervals
 //     safety             NaN / kinetic-energy blow-up check (every 100 steps)

@@ -7,6 +7,8 @@
 namespace scincus::dem {
 namespace {
 
+constexpr int kWallParallelMin = 4096;  // grains near one wall
+
 // One declared plane. Uses the grain–grain kernel variant with the wall as a body of infinite mass
 // and radius; the Cundall history per grain follows reordering.
 template <class Normal, class Tangential, bool kRotation>
@@ -22,7 +24,9 @@ class WallContacts final : public Effect {
   }
   std::string_view name() const override { return name_; }
   Phase phase() const override { return Phase::wall_forces; }
-  std::size_t bytes() const override { return hx_.capacity() * 3 * sizeof(double); }
+  std::size_t bytes() const override {
+    return hx_.capacity() * 3 * sizeof(double) + near_.capacity() * sizeof(int);
+  }
   void on_reorder(const std::vector<int>& new_to_old) override {
     if constexpr (std::is_same_v<Tangential, CundallHistory>) {
       std::vector<double> scratch(new_to_old.size());
@@ -34,15 +38,21 @@ class WallContacts final : public Effect {
     }
   }
   void apply(Engine& e) override {
+    if (e.neighbour_builds() != listed_at_build_) list_near(e);
     Particles& p = e.particles();
-    const int n = int(p.size());
+    const int count = int(near_.size());
+    const int* near = near_.data();
     const Vec3 nw = wall_.normal;
     const Vec3 n_ij = (-1.0) * nw;  // from the grain towards the wall
     const double px = wall_.point.x, py = wall_.point.y, pz = wall_.point.z;
     const double dt = e.dt();
     const double kt_ratio = e.scene().contact.tangential_stiffness_ratio;
-#pragma omp parallel for schedule(static) num_threads(e.threads())
-    for (int i = 0; i < n; ++i) {
+    // A wall touches only the grains near it (hundreds to a few thousand): below kWallParallelMin
+    // an OpenMP fork/join costs more than the loop. Each grain is updated by one iteration, so
+    // the result is the same either way.
+#pragma omp parallel for schedule(static) num_threads(e.threads()) if (count >= kWallParallelMin)
+    for (int q = 0; q < count; ++q) {
+      const int i = near[q];
       const double dist = (p.x[i] - px) * nw.x + (p.y[i] - py) * nw.y + (p.z[i] - pz) * nw.z;
       const double r = p.radius[i];
       if (dist >= r) {
@@ -75,9 +85,31 @@ class WallContacts final : public Effect {
   }
 
  private:
+  // The grains within a radius plus the skin of the plane at the last neighbour build: no other
+  // grain can reach it before the next build (each moves less than skin/2 in between).
+  void list_near(const Engine& e) {
+    listed_at_build_ = e.neighbour_builds();
+    const Particles& p = e.particles();
+    const Vec3 nw = wall_.normal;
+    const double reach = e.skin();
+    near_.clear();
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double dist = (p.x[i] - wall_.point.x) * nw.x + (p.y[i] - wall_.point.y) * nw.y +
+                          (p.z[i] - wall_.point.z) * nw.z;
+      // NaN positions stay listed so that they reach the blow-up check.
+      if (!(dist >= p.radius[i] + reach)) {
+        near_.push_back(int(i));
+      } else if constexpr (std::is_same_v<Tangential, CundallHistory>) {
+        hx_[i] = hy_[i] = hz_[i] = 0.0;
+      }
+    }
+  }
+
   Wall wall_;
   std::string name_;
   std::vector<double> hx_, hy_, hz_;
+  std::vector<int> near_;
+  std::int64_t listed_at_build_ = -1;
 };
 
 class Gravity final : public Effect {

@@ -4,8 +4,14 @@
 // this executable (dem_bench_bed_20000.h5).
 //
 //   bench_dem --benchmark_counters_tabular=true
+//
+// per_cpu_s: particle-steps per CPU-second of the process (all threads); per_wall_s: per second of
+// wall time. Variants: 0 full (Hertz + Coulomb + rotation, walls, gravity), 1 Cundall history
+// instead of Coulomb, 2 no rotation, 3 no friction (the bed relaxes: more rebuilds).
+#include <time.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 
 #include <benchmark/benchmark.h>
@@ -54,7 +60,13 @@ const Particles& settled_bed() {
   return bed;
 }
 
-enum Variant { kFull, kCundall, kNoRotation, kNoFriction, kNoWalls, kNoGravity };
+double process_cpu_s() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+enum Variant { kFull, kCundall, kNoRotation, kNoFriction };
 
 void BM_Step(benchmark::State& state) {
   Scene s = bench_scene();
@@ -62,10 +74,6 @@ void BM_Step(benchmark::State& state) {
   if (variant == kCundall) s.contact.tangential = TangentialModel::cundall;
   if (variant == kNoRotation) s.contact.rotation = false;
   if (variant == kNoFriction) s.contact.tangential = TangentialModel::none;
-  if (variant == kNoWalls) {
-    s.container.floor = s.container.walls_x = s.container.walls_y = false;
-  }
-  if (variant == kNoGravity) s.gravity.reset();
   EngineOptions options;
   options.dt_s = scene_time_step(s);
   options.skin_m = scene_skin(s);
@@ -73,11 +81,19 @@ void BM_Step(benchmark::State& state) {
   Engine engine(s, settled_bed(), options);
   engine.run(50);  // lists built, history filled
   const std::int64_t builds = engine.neighbour_builds();
+  // Both clocks around the whole loop: the process CPU time (all threads, so "per CPU-second"
+  // is per core) and the wall time (what 2 threads gain, meaningful on an idle machine only).
+  const double cpu0 = process_cpu_s();
+  const auto wall0 = std::chrono::steady_clock::now();
   for (auto _ : state) engine.step();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const double cpu = process_cpu_s() - cpu0;
   const double n = double(engine.particles().size());
-  state.SetItemsProcessed(std::int64_t(double(state.iterations()) * n));
-  state.counters["particle_steps_per_s"] =
-      benchmark::Counter(double(state.iterations()) * n, benchmark::Counter::kIsRate);
+  const double particle_steps = double(state.iterations()) * n;
+  state.SetItemsProcessed(std::int64_t(particle_steps));
+  state.counters["per_cpu_s"] = particle_steps / cpu;
+  state.counters["per_wall_s"] = particle_steps / wall;
   state.counters["bytes_per_particle"] = double(engine.memory_bytes()) / n;
   state.counters["pairs_per_particle"] = double(engine.listed_pairs()) / n;
   state.counters["contacts_per_particle"] = double(engine.contacts()) / n;
@@ -92,10 +108,61 @@ BENCHMARK(BM_Step)
     ->Args({2, kCundall})
     ->Args({1, kNoRotation})
     ->Args({1, kNoFriction})
-    ->Args({1, kNoWalls})
-    ->Args({1, kNoGravity})
     ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
     ->MinTime(2.0);
+
+// The cost of each piece of one step on the same settled state (1 thread): the force evaluation
+// of a kernel variant (pair kernel + walls + gravity), and each assembled effect alone. Removing
+// an effect from the scene instead changes the state (no walls: the bed spreads), so the effects
+// are timed in place. Pair kernel = forces − walls − gravity; integrator = BM_Step − forces.
+Engine settled_engine(Variant variant) {
+  Scene s = bench_scene();
+  if (variant == kCundall) s.contact.tangential = TangentialModel::cundall;
+  if (variant == kNoRotation) s.contact.rotation = false;
+  if (variant == kNoFriction) s.contact.tangential = TangentialModel::none;
+  EngineOptions options;
+  options.dt_s = scene_time_step(s);
+  options.skin_m = scene_skin(s);
+  options.threads = 1;
+  return Engine(s, settled_bed(), options);
+}
+
+void BM_Forces(benchmark::State& state) {
+  Engine engine = settled_engine(Variant(state.range(0)));
+  engine.run(50);
+  for (auto _ : state) engine.compute_forces();
+  state.SetItemsProcessed(state.iterations() * std::int64_t(engine.particles().size()));
+}
+BENCHMARK(BM_Forces)
+    ->ArgNames({"variant"})
+    ->DenseRange(0, 3)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->MinTime(1.0);
+
+void BM_Effect(benchmark::State& state) {
+  Engine engine = settled_engine(kFull);
+  engine.run(50);
+  Effect* effect = nullptr;
+  int k = 0;
+  engine.for_each_effect([&](Effect& e) {
+    if (k++ == state.range(0)) effect = &e;
+  });
+  if (!effect) {
+    state.SkipWithError("no such effect");
+    return;
+  }
+  state.SetLabel(std::string(effect->name()));
+  for (auto _ : state) effect->apply(engine);
+  state.SetItemsProcessed(state.iterations() * std::int64_t(engine.particles().size()));
+}
+BENCHMARK(BM_Effect)
+    ->ArgNames({"effect"})
+    ->DenseRange(0, 5)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->MinTime(0.5);
 
 }  // namespace
 }  // namespace scincus::dem

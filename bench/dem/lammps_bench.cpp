@@ -3,11 +3,14 @@
 // bidisperse 3.0/3.4 mm glass, 50:50 by number, settled under gravity in LAMMPS (one rank) and read
 // back), then the same scene, contact law, dt and step count run in LAMMPS on 1 and 2 MPI ranks and
 // in scincus on 1 and 2 threads. Particle-steps/s = grains × steps / wall time of the stepping loop
-// (LAMMPS's "Loop time", scincus's run loop).
+// (LAMMPS's "Loop time", scincus's run loop), and per CPU-second (LAMMPS: loop time × ranks × its
+// "% CPU use"; scincus: process CPU time of the whole run, set-up included), which is what
+// compares on a shared machine.
 //
 //   bench_dem_lammps [--grains 20000] [--steps 1000] [--settle-steps 3000] [--out DIR]
 //   [--no-scincus]
 #include <sys/wait.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -93,23 +96,37 @@ std::string lmp_command(int ranks) {
          "lmp -in in.scincus -log log.lammps -screen none -nocite";
 }
 
-// "Loop time of T on P procs for S steps with A atoms" from log.lammps (the last run).
-bool loop_time(const std::filesystem::path& log, double& seconds, long& steps, long& atoms) {
+// "Loop time of T on P procs for S steps with A atoms" and "C% CPU use with P MPI tasks" from
+// log.lammps (the last run): wall seconds of the loop and CPU-seconds of all ranks in it.
+bool loop_time(const std::filesystem::path& log, double& seconds, double& cpu_seconds, long& steps,
+               long& atoms) {
   std::ifstream in(log);
   std::string line;
   const std::regex re(
       R"(Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms)");
+  const std::regex cpu_re(R"(([0-9.]+)% CPU use with (\d+) MPI tasks)");
   bool found = false;
+  int procs = 1;
   while (std::getline(in, line)) {
     std::smatch m;
     if (std::regex_search(line, m, re)) {
       seconds = std::stod(m[1]);
+      procs = std::stoi(m[2]);
       steps = std::stol(m[3]);
       atoms = std::stol(m[4]);
+      cpu_seconds = seconds * procs;
       found = true;
+    } else if (found && std::regex_search(line, m, cpu_re)) {
+      cpu_seconds = seconds * procs * std::stod(m[1]) / 100.0;
     }
   }
   return found;
+}
+
+double process_cpu_s() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 
 // A LAMMPS "custom" dump with columns id type radius x y z, back into grains.
@@ -205,7 +222,8 @@ int main(int argc, char** argv) {
   }();
   std::printf("dt = %.4g s, %lld steps, contact hertz + coulomb + rotation, walls, gravity\n",
               deck.dt_s, (long long)steps);
-  std::printf("%-28s %12s %16s\n", "engine", "wall_s", "particle-steps/s");
+  std::printf("%-28s %10s %10s %18s %18s\n", "engine", "wall_s", "cpu_s", "per wall second",
+              "per CPU-second");
   for (int ranks : {1, 2}) {
     const auto dir = out / ("lammps_np" + std::to_string(ranks));
     dem::write_lammps_deck(dir, deck, kScene);
@@ -213,12 +231,12 @@ int main(int argc, char** argv) {
       std::cerr << "bench_dem_lammps: LAMMPS run failed; see " << dir << "/log.lammps\n";
       return 1;
     }
-    double t = 0.0;
+    double t = 0.0, cpu = 0.0;
     long s = 0, n = 0;
-    if (!loop_time(dir / "log.lammps", t, s, n)) return 1;
-    std::printf("%-28s %12.3f %16.4g\n",
-                ("LAMMPS, " + std::to_string(ranks) + " MPI rank(s)").c_str(), t,
-                double(n) * double(s) / t);
+    if (!loop_time(dir / "log.lammps", t, cpu, s, n)) return 1;
+    std::printf("%-28s %10.3f %10.3f %18.4g %18.4g\n",
+                ("LAMMPS, " + std::to_string(ranks) + " MPI rank(s)").c_str(), t, cpu,
+                double(n) * double(s) / t, double(n) * double(s) / cpu);
     std::fflush(stdout);
   }
 
@@ -228,10 +246,13 @@ int main(int argc, char** argv) {
       dem::RunOptions options;
       options.steps = steps;
       options.threads = threads;
+      // CPU time of the whole run_scene_on (engine set-up and first neighbour build included).
+      const double cpu0 = process_cpu_s();
       const dem::RunResult r = dem::run_scene_on(scene, bed, options);
-      std::printf("%-28s %12.3f %16.4g\n",
-                  ("scincus, " + std::to_string(threads) + " thread(s)").c_str(), r.wall_s,
-                  r.particle_steps_per_s);
+      const double cpu = process_cpu_s() - cpu0;
+      std::printf("%-28s %10.3f %10.3f %18.4g %18.4g\n",
+                  ("scincus, " + std::to_string(threads) + " thread(s)").c_str(), r.wall_s, cpu,
+                  r.particle_steps_per_s, double(r.particles) * double(steps) / cpu);
       std::fflush(stdout);
     }
   }

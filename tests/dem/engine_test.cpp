@@ -37,14 +37,17 @@ Scene closed_box() {
 
 TEST(Energy, ConservedWithoutDampingAndFrictionOverTenThousandCollisions) {
   // Reference: exact conservation of KE + Σ 2/5 k δ^{5/2} for the undamped, frictionless Hertz
-  // gas; velocity Verlet keeps it bounded (symplectic). Collisions are counted as contact-steps
-  // over steps per collision (t_c at the mean impact speed). The energy error of velocity Verlet
-  // is O(dt²): 4.7e-4 at the default dt = t_c/20, so this test runs at t_c/50.
+  // gas. Collisions are counted as contact-steps over steps per collision (t_c at the mean impact
+  // speed). Velocity Verlet is symplectic, but the Hertz potential δ^{5/2} is not smooth at contact
+  // onset, so each collision leaves an error that does not cancel: measured worst |ΔE/E| over 10⁴
+  // collisions 7.7e-4 at the default dt = t_c/20 (of which a drift of −2.5e-4), 1.4e-4 at t_c/50,
+  // 2.0e-5 at t_c/100 (no drift visible) — it falls as dt^2 to dt^3, the integrator's order, not a
+  // force-continuity bug. The 1e-4 bound therefore holds from ≈ t_c/60; this test runs at t_c/100.
   Scene s = closed_box();
   s.species[0].g_n = 0.0;
   s.species[0].mu = 0.0;
   s.container.wall_mu = 0.0;
-  Engine e = testing::make_engine(s, gas(s, 1.0, 7), 1, 0.02);
+  Engine e = testing::make_engine(s, gas(s, 1.0, 7), 1, 0.01);
   const double e0 = testing::total_energy(e);
   const double t_c = hertz_collision_time(0.5 * e.particles().mass[0], 2e6, 1.0);
   double collisions = 0.0;

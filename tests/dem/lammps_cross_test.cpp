@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -307,6 +308,117 @@ TEST_F(LammpsDrag, TwoRanksGiveTheSameMeanDrag) {
   print_comparison("ranks", two.fx, "2 ranks", one.fx, "1 rank");
   const double se = std::hypot(one.fx.standard_error, two.fx.standard_error);
   EXPECT_LT(std::abs(two.fx.mean - one.fx.mean), 3.0 * se + 1e-9 * std::abs(one.fx.mean));
+}
+
+// --- rod drag on a settled slab, for the 5 % bound -------------------------------------------
+
+// A settled bidisperse bed of 3 mm glass (the papers' law, REFERENCE.md §4) in a 14 × 2.1 cm slab
+// the rod spans (1 mm gaps), rod centre 1.5 cm deep, dragged 10 cm at 0.2 m/s: the long steady
+// window (8 cm, ≈ 27 grain diameters) brings the block-averaged error of each mean to ≈ 4 %.
+// dt = t_c/10 in both engines (the same dt). Measured (3514 grains, 41 207 steps, 56 s CPU for
+// both): scincus −0.2469 ± 0.009 N, LAMMPS −0.2472 ± 0.011 N; paired difference +0.11 % ± 2.1 %
+// (unpaired ± 5.7 %: each run's block error carries the drag's trend along the travel). Three
+// beds (SCINCUS_DEM_LONG=3): the per-bed differences −0.1, +1.9, −0.4 %.
+constexpr const char* kSlabScene = R"(
+[container]
+size_m = [0.14, 0.021, 0.16]
+wall_mu = 0.1
+[[species]]
+name = "glass_3.0"
+diameter_m = 0.0030
+number_fraction = 0.5
+[[species]]
+name = "glass_3.4"
+diameter_m = 0.0034
+number_fraction = 0.5
+[contact]
+tangential = "coulomb"
+body_mu = 0.27
+[gravity]
+[bed]
+count = 3600
+seed = 3
+settle_ke_per_grain_j = 1e-9
+max_settle_s = 0.6
+[[intruder]]
+name = "rod"
+size_m = [0.019, 0.008, 0.008]
+depth_m = 0.015
+psi_deg = 90.0
+speed_m_s = 0.2
+start_x_m = 0.015
+[recorders]
+interval_s = 2e-4
+[run]
+duration_s = 0.5
+dt_fraction = 0.1
+)";
+
+// About a minute of CPU for both engines on one bed: it runs in the Release suite with one bed,
+// and under the sanitizers (about ten times slower) only on request. SCINCUS_DEM_LONG=N runs N
+// independent beds (bed seeds 3, 4, ...) and pools them: the mean of the per-bed differences, its
+// error the per-bed errors combined (independent beds).
+TEST(LammpsSlabDrag, MeanDragAgreesWithinFivePercent) {
+  SCINCUS_REQUIRE_LAMMPS();
+  const char* long_runs = std::getenv("SCINCUS_DEM_LONG");
+#ifdef SCINCUS_SANITIZED
+  if (long_runs == nullptr) {
+    GTEST_SKIP() << "sanitizer build: a 3600-grain drag in two engines takes ~10 min here; it runs "
+                    "in the Release suite (set SCINCUS_DEM_LONG=1 to run it anyway)";
+  }
+#endif
+  const int beds = long_runs ? std::max(1, std::atoi(long_runs)) : 1;
+  double sum_diff = 0.0, sum_var = 0.0, sum_lammps = 0.0;
+  for (int b = 0; b < beds; ++b) {
+    Scene scene = parse_scene(kSlabScene, "slab.toml");
+    scene.bed.seed += b;
+    const Particles bed = prepare_bed(scene, generate_grains(scene), 1).grains;
+    testing::TempDir dir;
+    const LammpsDeck deck = make_lammps_deck(scene, bed);
+    write_lammps_deck(dir.path(), deck, kSlabScene);
+    ASSERT_EQ(testing::run_lammps(dir.path(), 1), 0) << testing::read_file(dir / "lmp.out");
+    const LammpsRun lammps_run = read_lammps_run(dir.path());
+    RunOptions options;
+    options.threads = 1;
+    const RunResult run = run_scene_on(scene, bed, options);
+    ASSERT_EQ(run.steps, deck.steps);
+    // Steady window: after the first 2 cm of travel (the start-up transient).
+    const double from_s = 0.02 / scene.intruders[0].speed_m_s;
+    auto steady = [&](const IntruderSummary& rod) {
+      std::vector<double> fx;
+      for (const auto& f : rod.forces_n) fx.push_back(f.x);
+      return block_mean(rod.times_s, fx, from_s, 10);
+    };
+    const IntruderSummary& rod_ours = run.intruders.at(0);
+    const IntruderSummary& rod_theirs = lammps_run.result.intruders.at(0);
+    const SeriesMean ours = steady(rod_ours);
+    const SeriesMean theirs = steady(rod_theirs);
+    std::printf("slab bed %d: %d grains, %lld steps of %.3g s\n", b, run.particles,
+                static_cast<long long>(run.steps), run.dt_s);
+    print_comparison("slab rod drag", ours, "scincus", theirs, "LAMMPS");
+    // The error of the difference from the same time windows in both runs (a trend along the
+    // travel, common to both engines, inflates each run's own block error but not this one).
+    auto fx = [](const IntruderSummary& rod) {
+      std::vector<double> v;
+      for (const auto& f : rod.forces_n) v.push_back(f.x);
+      return v;
+    };
+    const SeriesMean paired = paired_block_difference(rod_ours.times_s, fx(rod_ours),
+                                                      rod_theirs.times_s, fx(rod_theirs), from_s);
+    std::printf("slab bed %d: paired difference %.4g +- %.2g N (%.2f +- %.2f %%)\n", b, paired.mean,
+                paired.standard_error, 100.0 * paired.mean / std::abs(theirs.mean),
+                100.0 * paired.standard_error / std::abs(theirs.mean));
+    ASSERT_LT(theirs.mean, 0.0);
+    sum_diff += paired.mean;
+    sum_var += paired.standard_error * paired.standard_error;
+    sum_lammps += theirs.mean;
+  }
+  const double diff = sum_diff / beds, se = std::sqrt(sum_var) / beds, lammps = sum_lammps / beds;
+  std::printf(
+      "slab pooled over %d beds: LAMMPS mean %.5g N, difference %.4g +- %.2g N (%.2f +- "
+      "%.2f %%)\n",
+      beds, lammps, diff, se, 100.0 * diff / std::abs(lammps), 100.0 * se / std::abs(lammps));
+  EXPECT_LT(std::abs(diff), 0.05 * std::abs(lammps));
 }
 
 // The import writes the drag table fit-forcelaw reads, and a run file.

@@ -1,5 +1,8 @@
 // The LAMMPS deck generator alone (no LAMMPS needed): the coefficient mapping and the deck's text.
+#include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -90,10 +93,11 @@ TEST(LammpsExport, DeckHasEveryTypePairWallRodAndOutput) {
   for (const char* needle :
        {"pair_style granular", "pair_coeff 1 1 hertz", "pair_coeff 1 2 hertz",
         "pair_coeff 2 2 hertz", "damping viscoelastic", "tangential linear_nohistory",
-        "limit_damping", "fix wall_x_small small wall/gran granular",
-        "fix wall_z_large large wall/gran granular", "zplane 0 NULL", "fix gravity all gravity ",
-        "region rod_rod block", "wall/gran/region granular", "fix rod_rod_out all ave/time",
-        "fix integrate all nve/sphere", "processors * * 1", "read_data data.bed"}) {
+        "limit_damping", "fix wall_x_t1_small t1_small wall/gran granular",
+        "fix wall_z_t2_large t2_large wall/gran granular", "zplane 0 NULL",
+        "fix gravity all gravity ", "region rod_rod block", "wall/gran/region granular",
+        "fix rod_rod_out all ave/time", "fix integrate all nve/sphere", "processors * * 1",
+        "read_data data.bed"}) {
     EXPECT_NE(deck.input.find(needle), std::string::npos) << needle;
   }
   EXPECT_NE(deck.data.find("6 atoms"), std::string::npos);
@@ -103,6 +107,46 @@ TEST(LammpsExport, DeckHasEveryTypePairWallRodAndOutput) {
   EXPECT_NEAR(deck.rods[0].axis.x, std::cos(30.0 * 3.141592653589793 / 180.0), 1e-15);
   EXPECT_EQ(deck.dt_s, scene_time_step(scene));
   EXPECT_EQ(deck.record_every, std::llround(scene.recorders.interval_s / deck.dt_s));
+}
+
+// LAMMPS stops at an ID with any character but letters, digits and '_' ("Fix ID must be
+// alphanumeric"); the papers' species names have dots ("glass_3.0"). Every ID and group name in
+// the deck must be clean, whatever the names.
+TEST(LammpsExport, IdsAreAlphanumericWhateverTheNames) {
+  Scene scene = two_species_scene();
+  scene.species[0].name = "glass_3.0";
+  scene.species[1].name = "glass-3.4";
+  scene.intruders[0].name = "rod.A";
+  Particles grains;
+  for (int i = 0; i < 6; ++i) {
+    const int s = i % 2;
+    grains.add(0.004 + 0.005 * i, 0.015, 0.0125, 0.5 * scene.species[std::size_t(s)].diameter_m, s,
+               2470.0);
+  }
+  const LammpsDeck deck = make_lammps_deck(scene, grains);
+  std::istringstream lines(deck.input);
+  std::string line;
+  int checked = 0;
+  auto clean = [](const std::string& id) {
+    return !id.empty() && std::all_of(id.begin(), id.end(), [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+    });
+  };
+  while (std::getline(lines, line)) {
+    std::istringstream words(line);
+    std::string command, id, group;
+    words >> command >> id >> group;
+    if (command == "group" || command == "region" || command == "variable") {
+      EXPECT_TRUE(clean(id)) << line;
+      ++checked;
+    } else if (command == "fix" || command == "compute") {
+      EXPECT_TRUE(clean(id)) << line;
+      EXPECT_TRUE(clean(group)) << line;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 10);
+  EXPECT_NE(deck.input.find("group t1_glass_3_0 type 1"), std::string::npos);
 }
 
 TEST(LammpsExport, RefusesASwimmer) {
@@ -122,6 +166,27 @@ TEST(LammpsImport, BlockMeanOfAConstantHasNoError) {
   EXPECT_EQ(m.samples, 50);
   EXPECT_DOUBLE_EQ(m.mean, 2.0);
   EXPECT_DOUBLE_EQ(m.standard_error, 0.0);
+}
+
+// Constructed: two series sharing a steep linear trend, offset by 0.01, sampled on different time
+// grids. Each alone has a large block error (the trend); the paired difference has the offset as
+// its mean and an error set only by the sampling grids (well below the offset).
+TEST(LammpsImport, PairedDifferenceCancelsASharedTrend) {
+  std::vector<double> ta, a, tb, b;
+  for (int i = 0; i <= 1000; ++i) {
+    ta.push_back(1e-3 * i);
+    a.push_back(5.0 * ta.back() + 0.01);
+  }
+  for (int i = 0; i <= 1111; ++i) {
+    tb.push_back(0.9e-3 * i);
+    b.push_back(5.0 * tb.back());
+  }
+  const SeriesMean alone = block_mean(ta, a, 0.2, 10);
+  const SeriesMean paired = paired_block_difference(ta, a, tb, b, 0.2, 10);
+  EXPECT_GT(alone.standard_error, 0.3);  // 4 / √12 / √10 ≈ 0.38 from the trend alone
+  EXPECT_EQ(paired.blocks, 10);
+  EXPECT_NEAR(paired.mean, 0.01, 3e-3);
+  EXPECT_LT(paired.standard_error, 1e-3);
 }
 
 TEST(LammpsImport, ReadsAveTimeFilesAndNamesBadRows) {
