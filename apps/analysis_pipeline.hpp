@@ -27,7 +27,9 @@ namespace scincus::apps {
 // [analysis]: what to run and what the trial may lack.
 struct AnalysisSettings {
   bool rft = true;          // predict phase lags from RFT
-  bool dem = false;         // DEM predictions (not wired yet: listed as skipped when asked)
+  bool dem = false;         // DEM predictions from a swimmer scene (dem_scene)
+  std::string dem_scene;    // swimmer scene TOML, relative paths from the configuration's folder
+  double dem_cycles = 2.0;  // cycles simulated after the swimmer's amplitude ramp
   std::string medium_file;  // RFT medium TOML; empty: the shipped placeholder medium
   double svl_m = std::numeric_limits<double>::quiet_NaN();          // overrides /meta@svl_m
   double body_length_m = std::numeric_limits<double>::quiet_NaN();  // overrides /meta
@@ -41,7 +43,9 @@ struct AnalysisSettings {
   template <class V>
   void visit(V& v) {
     v("rft", rft, "predict phase lags from resistive force theory");
-    v("dem", dem, "predict phase lags from DEM (not available in analyze yet)");
+    v("dem", dem, "predict phase lags from a DEM swimmer (dem_scene)");
+    v("dem_scene", dem_scene, "swimmer scene TOML for the DEM prediction");
+    v("dem_cycles", dem_cycles, "cycles the DEM swimmer runs after its ramp");
     v("medium_file", medium_file, "RFT medium TOML (empty: the placeholder medium)");
     v("svl_m", svl_m, "snout-vent length, m (overrides the trial's /meta)");
     v("body_length_m", body_length_m, "body length, m (overrides the trial's /meta)");

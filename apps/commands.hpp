@@ -18,5 +18,6 @@ void add_dem_lammps_command(CLI::App& app);  // dem export-lammps / import-lammp
 void add_synth_trial_command(CLI::App& app);  // scincus synth trial (neuromech: video + phased EMG)
 void add_analyze_command(CLI::App& app);  // scincus analyze (neuromech, report)
 void add_batch_command(CLI::App& app);  // scincus batch (neuromech, report)
+void add_bench_command(CLI::App& app);  // scincus bench accuracy (every module's sweep, report)
 
 }  // namespace scincus::apps

@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   apps::add_synth_trial_command(app);
   apps::add_analyze_command(app);
   apps::add_batch_command(app);
+  apps::add_bench_command(app);
 
   try {
     app.parse(argc, argv);

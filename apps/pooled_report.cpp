@@ -26,8 +26,8 @@ report::Figure relation_figure(
     const std::string& name, const std::string& title, const std::string& x_label,
     const std::string& y_label, const std::vector<AnalysisOutcome>& trials,
     const std::function<std::optional<double>(const AnalysisOutcome&)>& x_of,
-    const std::function<std::optional<double>(const AnalysisOutcome&)>& y_of,
-    std::string& fit_text) {
+    const std::function<std::optional<double>(const AnalysisOutcome&)>& y_of, std::string& fit_text,
+    report::CsvTable& fits) {
   report::Panel panel;
   panel.title = title;
   panel.x_label = x_label;
@@ -76,6 +76,9 @@ report::Figure relation_figure(
     fit_text =
         fmt::format("slope {:.4g} ± {:.2g} (SE), intercept {:.4g} ± {:.2g}, n = {}",
                     fit.slope.value, fit.slope.se, fit.intercept.value, fit.intercept.se, fit.n);
+    fits.rows.push_back({name, report::cell(fit.slope.value), report::cell(fit.slope.se),
+                         report::cell(fit.intercept.value), report::cell(fit.intercept.se),
+                         std::to_string(fit.n)});
   } catch (const core::SolveError&) {
     panel.notes.push_back(fit_text);
   }
@@ -148,26 +151,29 @@ void write_pooled_report(const std::vector<AnalysisOutcome>& trials,
     report::Panel panel;
     panel.title = "Phase lag pooled across animals";
     panel.x_label = "electrode position s (SVL)";
-    panel.y_label = "phase lag (cycles); > 0: onset after maximal convexity";
+    panel.y_label = "phase lag (cycles)\n> 0: onset after maximal convexity";
     panel.series = {pooled_series};
     panel.y_range = std::make_pair(-0.5, 0.5);
     figure.panels = {panel};
     figure_list.emplace_back(figure, "Pooled phase lag versus position");
   }
   std::string intensity_f_text, intensity_depth_text, speed_text;
+  // The regressions as numbers (a relation with fewer than 3 trials has no row).
+  report::CsvTable fits{{"relation", "slope", "slope_se", "intercept", "intercept_se", "n"}, {}};
   figure_list.emplace_back(
       relation_figure(
           "intensity_vs_frequency", "Normalized burst intensity versus frequency",
           "undulation frequency f (Hz)", "mean normalized burst intensity", trials,
           [](const AnalysisOutcome& t) { return t.f_hz; },
-          [](const AnalysisOutcome& t) { return t.mean_normalized_intensity; }, intensity_f_text),
+          [](const AnalysisOutcome& t) { return t.mean_normalized_intensity; }, intensity_f_text,
+          fits),
       "Normalized burst intensity versus undulation frequency");
   figure_list.emplace_back(relation_figure(
                                "intensity_vs_depth", "Normalized burst intensity versus depth",
                                "depth (m, trial metadata)", "mean normalized burst intensity",
                                trials, [](const AnalysisOutcome& t) { return t.depth_m; },
                                [](const AnalysisOutcome& t) { return t.mean_normalized_intensity; },
-                               intensity_depth_text),
+                               intensity_depth_text, fits),
                            "Normalized burst intensity versus depth");
   figure_list.emplace_back(
       relation_figure(
@@ -178,7 +184,7 @@ void write_pooled_report(const std::vector<AnalysisOutcome>& trials,
             if (!t.v_x_m_s || !t.lambda_m) return std::nullopt;
             return *t.v_x_m_s / *t.lambda_m;
           },
-          speed_text),
+          speed_text, fits),
       "Forward speed (in wavelengths per second) versus frequency: the slope is eta");
   for (const auto& [figure, caption] : figure_list) {
     const auto files = report::render_figure(figures, figure, config.figures);
@@ -215,6 +221,7 @@ void write_pooled_report(const std::vector<AnalysisOutcome>& trials,
          report::cell(t.mean_normalized_intensity.value_or(NAN)), ratio_text});
   }
   report::write_csv(staging / "tables/trials.csv", trial_csv);
+  report::write_csv(staging / "tables/pooled_regressions.csv", fits);
   trial_section.tables.push_back(trial_table);
   html.sections.push_back(trial_section);
   html.settings = config.to_json();

@@ -9,6 +9,6 @@ scincus_add_test(neuromech_tests
 if(TARGET scincus_report AND TARGET scincus_tracking AND TARGET scincus_emg AND TARGET scincus_rft_model)
   scincus_add_test(analyze_e2e_tests
     SOURCES analyze_e2e_test.cpp
-    DEPENDS scincus_core scincus_report scincus_test_support ${OpenCV_LIBS})
-  target_include_directories(analyze_e2e_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+    DEPENDS scincus_core scincus_report scincus_test_support ${OpenCV_LIBS}
+  SYSTEM_INCLUDES ${OpenCV_INCLUDE_DIRS})
 endif()

@@ -2,8 +2,10 @@
 // phase-lag pattern (constructed ground truth, stored in /truth); `scincus analyze` must recover
 // it. `scincus batch` must survive a corrupted trial. These run the real executable.
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -12,6 +14,7 @@
 #include "core/trial_file.hpp"
 #include "report/html.hpp"
 #include "tests/report/image_checks.hpp"
+#include "tests/support/shared_fixture.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace scincus {
@@ -20,53 +23,61 @@ namespace {
 using testing::run_scincus;
 using testing::TempDir;
 
-// One 1.2-s synthetic trial (300 frames at 250 fps, 3 Hz; bursts after a 0.3-s rest), shared by
-// the suite.
+// One 1.2-s synthetic trial (300 frames at 250 fps, 3 Hz; bursts after a 0.3-s rest) and its
+// analysis, shared by the suite. CTest runs each test in its own process, so the trial and the
+// analysis are kept in the build tree's test cache (testing::SharedFixture) and made once per
+// build of the executable instead of once per test.
 class AnalyzeEndToEnd : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new TempDir();
-    // 512 x 512 px: at 320 x 320 the tracked curvature was too noisy for 0.03 cycles (0.08 seen).
-    const auto synth = run_scincus("synth trial --out '" + (*dir_ / "trial").string() +
-                                   "' --frames 300 --fps 250 --frequency 3 --seed 3 --width 512 "
-                                   "--height 512 --emg-rest-s 0.3 --json");
-    ASSERT_EQ(synth.exit_code, 0) << synth.err;
-    truth_ = nlohmann::json::parse(synth.out)["truth"];
-    std::ofstream config(*dir_ / "analysis.toml");
-    // The lab knows how many markers it implanted: without the count the narrow tail's extra
-    // candidates can be taken for markers (14 found instead of 10, see docs/tracking.md).
-    config << "[analysis]\nsweep = false\n[tracking]\nmarkers = 10\n[emg]\nrest_window_s = 0.25\n"
-              "[curvature]\n"
-              "marker_positions_s_m = [0.005, 0.0144444, 0.0238889, 0.0333333, 0.0427778, "
-              "0.0522222, 0.0616667, 0.0711111, 0.0805556, 0.09]\n";
-    config.close();
-    // One full analysis (video tracking included) shared by the checks below.
-    before_ = testing::read_file(trial());
-    analyze_ = run_scincus("analyze '" + trial() + "' --config '" + config_path() + "' --out '" +
-                           report().string() + "' --json");
+    fixture_ = new testing::SharedFixture("analyze_e2e_v2", [](const std::filesystem::path& dir) {
+      // 512 x 512 px: at 320 x 320 the tracked curvature was too noisy for 0.03 cycles (0.08 seen).
+      const auto synth = run_scincus("synth trial --out " + testing::quoted(dir / "trial") +
+                                     " --frames 300 --fps 250 --frequency 3 --seed 3 --width 512 "
+                                     "--height 512 --emg-rest-s 0.3 --json");
+      if (synth.exit_code != 0) return "synth trial: " + synth.err;
+      testing::write_file(dir / "truth.json", nlohmann::json::parse(synth.out)["truth"].dump());
+      // The lab knows how many markers it implanted: without the count the narrow tail's extra
+      // candidates can be taken for markers (see docs/tracking.md).
+      testing::write_file(
+          dir / "analysis.toml",
+          "[analysis]\nsweep = false\n[tracking]\nmarkers = 10\n[emg]\nrest_window_s = 0.25\n"
+          "[curvature]\n"
+          "marker_positions_s_m = [0.005, 0.0144444, 0.0238889, 0.0333333, 0.0427778, "
+          "0.0522222, 0.0616667, 0.0711111, 0.0805556, 0.09]\n");
+      // One full analysis (video tracking included); the input's bytes are kept to show that
+      // analyze did not modify it.
+      std::filesystem::copy_file(dir / "trial" / "trial.h5", dir / "trial_before.h5");
+      const auto analyze = run_scincus("analyze " + testing::quoted(dir / "trial" / "trial.h5") +
+                                       " --config " + testing::quoted(dir / "analysis.toml") +
+                                       " --out " + testing::quoted(dir / "report") + " --json");
+      testing::write_file(dir / "analyze.json", analyze.out);
+      return analyze.exit_code == 0 ? std::string() : "analyze: " + analyze.err;
+    });
   }
   static void TearDownTestSuite() {
-    delete dir_;
-    dir_ = nullptr;
+    delete fixture_;
+    fixture_ = nullptr;
   }
-  static std::string trial() { return (*dir_ / "trial" / "trial.h5").string(); }
-  static std::string config_path() { return (*dir_ / "analysis.toml").string(); }
-  static std::string config() { return config_path(); }
-  static std::filesystem::path report() { return *dir_ / "report"; }
-  static inline TempDir* dir_ = nullptr;
-  static inline nlohmann::json truth_;
-  static inline std::string before_;
-  static inline testing::CommandResult analyze_;
+  void SetUp() override { ASSERT_TRUE(fixture_->ok()) << fixture_->error(); }
+  static std::filesystem::path dir() { return fixture_->path(); }
+  static std::string trial() { return (dir() / "trial" / "trial.h5").string(); }
+  static std::string config() { return (dir() / "analysis.toml").string(); }
+  static std::filesystem::path report() { return dir() / "report"; }
+  static nlohmann::json truth() {
+    return nlohmann::json::parse(testing::read_file(dir() / "truth.json"));
+  }
+  static inline testing::SharedFixture* fixture_ = nullptr;
 };
 
 TEST_F(AnalyzeEndToEnd, RecoversThePhaseLagPatternAndWaveSpeeds) {
   // Tolerances from the issue: lags within 0.03 cycles of the generator's truth, v_EMG/v_curvature
   // within 10 %. The errors come from the tracked curvature (10 markers, spline) and the EMG onset
   // detector (≈ 5–10 ms at 15 dB SNR, i.e. ≈ 0.02 cycles at 3 Hz).
-  const auto& result = analyze_;
-  ASSERT_EQ(result.exit_code, 0) << result.err;
-  EXPECT_EQ(testing::read_file(trial()), before_) << "analyze modified its input";
-  const auto summary = nlohmann::json::parse(result.out);
+  EXPECT_EQ(testing::read_file(trial()), testing::read_file(dir() / "trial_before.h5"))
+      << "analyze modified its input";
+  const auto summary = nlohmann::json::parse(testing::read_file(dir() / "analyze.json"));
+  const auto truth_ = truth();
   const auto& channels = truth_["emg"]["channels"];
   ASSERT_EQ(summary["electrodes"].size(), channels.size());
   for (std::size_t c = 0; c < channels.size(); ++c) {
@@ -109,9 +120,65 @@ TEST_F(AnalyzeEndToEnd, RecoversThePhaseLagPatternAndWaveSpeeds) {
   EXPECT_TRUE(file.exists("/model/rft/torque"));
 }
 
+TEST_F(AnalyzeEndToEnd, SeparateVideoEmgAndMetaFilesGiveTheTrialFilesResult) {
+  // The same recording handed over as a lab has it: the x-ray video, an EMG CSV with a time
+  // column, META.toml, and the electrode map in the analysis configuration. Reference: the
+  // analysis of the trial file that holds the same data.
+  TempDir work;
+  const auto source = core::open_trial(trial());
+  const core::TrialMeta meta = core::read_meta(source);
+  const core::XrayInfo xray = core::read_xray(source);
+  const core::EmgRecording emg = core::read_emg(source);
+  std::string csv = "time";
+  for (const auto& channel : emg.channels) csv += "," + channel.name;
+  csv += "\n";
+  for (int i = 0; i < emg.sample_count(); ++i) {
+    csv += fmt::format("{:.17g}", i / emg.fs_hz);
+    for (int c = 0; c < emg.channel_count(); ++c) csv += fmt::format(",{:.17g}", emg.samples(c, i));
+    csv += "\n";
+  }
+  testing::write_file(work / "emg.csv", csv);
+  testing::write_file(work / "meta.toml",
+                      fmt::format("animal = \"{}\"\ntrial = \"{}\"\nsvl_m = {:.17g}\n"
+                                  "body_length_m = {:.17g}\nfps = {:.17g}\npx_per_mm = {:.17g}\n"
+                                  "emg_time_offset_s = {:.17g}\n",
+                                  meta.animal, meta.trial, meta.svl_m, meta.body_length_m, xray.fps,
+                                  xray.px_per_m / 1e3, emg.time_offset_s));
+  std::string electrodes;
+  for (const auto& channel : emg.channels) {
+    electrodes += fmt::format("[[electrodes]]\nchannel = \"{}\"\ns_svl = {:.17g}\nside = \"{}\"\n",
+                              channel.name, channel.s_svl.value(),
+                              channel.side.value() == core::Side::left ? "left" : "right");
+  }
+  testing::write_file(work / "analysis.toml", testing::read_file(config()) + electrodes);
+  const auto result = run_scincus(
+      "analyze --video " + testing::quoted(dir() / "trial" / "xray.avi") + " --emg " +
+      testing::quoted(work / "emg.csv") + " --meta " + testing::quoted(work / "meta.toml") +
+      " --config " + testing::quoted(work / "analysis.toml") + " --out " +
+      testing::quoted(work / "r") + " --json");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const auto separate = nlohmann::json::parse(result.out);
+  const auto reference = nlohmann::json::parse(testing::read_file(dir() / "analyze.json"));
+  ASSERT_EQ(separate["electrodes"].size(), reference["electrodes"].size());
+  for (std::size_t e = 0; e < reference["electrodes"].size(); ++e) {
+    const auto& a = separate["electrodes"][e];
+    const auto& b = reference["electrodes"][e];
+    ASSERT_TRUE(a["measured_lag_mean"].is_number()) << a.dump();
+    // The EMG clock is rebuilt from the CSV's time column: equal to printing precision.
+    EXPECT_NEAR(a["measured_lag_mean"].get<double>(), b["measured_lag_mean"].get<double>(), 1e-6);
+    EXPECT_EQ(a["n_cycles"], b["n_cycles"]);
+  }
+  EXPECT_NEAR(separate["kinematics"]["f_hz"].get<double>(),
+              reference["kinematics"]["f_hz"].get<double>(), 1e-9);
+  EXPECT_TRUE(std::filesystem::exists(work / "r" / "index.html"));
+  for (const auto& entry : std::filesystem::directory_iterator(work.path())) {
+    EXPECT_NE(entry.path().filename().string().front(), '.')
+        << entry.path() << ": the assembled trial and staging folders are removed";
+  }
+}
+
 TEST_F(AnalyzeEndToEnd, TrialWithoutEmgRunsKinematicsAndSkipsTheComparison) {
   // A trial with only /meta and the marker tracks of the shared analysis (no EMG, no video).
-  ASSERT_EQ(analyze_.exit_code, 0) << analyze_.err;
   TempDir work;
   {
     const auto results = core::open_trial(report() / "results.h5");
@@ -154,7 +221,6 @@ TEST_F(AnalyzeEndToEnd, EmgWithoutPositionsIsAClearError) {
 TEST_F(AnalyzeEndToEnd, BatchFinishesTheGoodTrialsWhenOneIsCorrupted) {
   TempDir work;
   std::filesystem::create_directories(work / "in");
-  ASSERT_EQ(analyze_.exit_code, 0) << analyze_.err;
   // The shared analysis's results.h5 holds the marker tracks, so these trials need no video.
   std::filesystem::copy_file(report() / "results.h5", work / "in" / "a.h5");
   std::filesystem::copy_file(report() / "results.h5", work / "in" / "c.h5");
@@ -176,6 +242,98 @@ TEST_F(AnalyzeEndToEnd, BatchFinishesTheGoodTrialsWhenOneIsCorrupted) {
   EXPECT_TRUE(std::filesystem::exists(work / "out" / "c" / "index.html"));
   EXPECT_FALSE(std::filesystem::exists(work / "out" / "b"));
   EXPECT_TRUE(std::filesystem::exists(work / "out" / "pooled" / "index.html"));
+}
+
+TEST_F(AnalyzeEndToEnd, PooledSpeedVersusFrequencyHasEtaAsItsSlope) {
+  // Constructed ground truth: the shared analysis's marker tracks replayed at 0.8, 1 and 1.25
+  // times their frame rate are the same body wave at f scaled by that factor with λ unchanged, so
+  // v_x / λ = η f exactly: the pooled regression's slope is η and its intercept 0.
+  TempDir work;
+  std::filesystem::create_directories(work / "in");
+  const auto reference = nlohmann::json::parse(testing::read_file(dir() / "analyze.json"));
+  const double eta = reference["kinematics"]["eta"].get<double>();
+  int k = 0;
+  for (const double factor : {0.8, 1.0, 1.25}) {
+    const auto copy = work / "in" / fmt::format("t{}.h5", k++);
+    std::filesystem::copy_file(report() / "results.h5", copy);
+    core::Hdf5File file(copy, core::Hdf5File::Mode::read_write);
+    const double fps = file.read_double_attribute(core::trial_paths::kTracking, "fps").value();
+    file.write_attribute(core::trial_paths::kTracking, "fps", fps * factor);
+  }
+  const auto result =
+      run_scincus("batch " + testing::quoted(work / "in") + " --config " +
+                  testing::quoted(config()) + " --out " + testing::quoted(work / "out"));
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const std::string csv =
+      testing::read_file(work / "out" / "pooled" / "tables" / "pooled_regressions.csv");
+  const auto row = csv.find("\nspeed_vs_frequency,");
+  ASSERT_NE(row, std::string::npos) << csv;
+  double slope = 0, slope_se = 0, intercept = 0, intercept_se = 0;
+  int n = 0;
+  ASSERT_EQ(std::sscanf(csv.c_str() + row + 20, "%lf,%lf,%lf,%lf,%d", &slope, &slope_se, &intercept,
+                        &intercept_se, &n),
+            5)
+      << csv;
+  EXPECT_EQ(n, 3);
+  EXPECT_NEAR(slope, eta, 1e-4 * eta) << csv;
+  EXPECT_NEAR(intercept, 0.0, 1e-3) << csv;
+  for (const char* name : {"speed_vs_frequency", "intensity_vs_frequency", "pooled_phase_lag"}) {
+    const auto png = work / "out" / "pooled" / "figures" / (std::string(name) + ".png");
+    EXPECT_TRUE(report::testing::png_signature(png)) << name;
+    EXPECT_GT(report::testing::png_grey_sd(png), 5.0) << name;
+  }
+}
+
+TEST_F(AnalyzeEndToEnd, DemPredictionWhenTheConfigurationAsksForIt) {
+  // The tiny sandfish scene (about 2000 grains) driven with the trial's fitted wave for one cycle:
+  // the swimmer must move forward (η > 0, the dem issue's must-hold) and its torque must yield a
+  // predicted lag per electrode in the comparison, the trial file and the figure's data.
+  TempDir work;
+  testing::write_file(
+      work / "dem.toml",
+      "[analysis]\nsweep = false\ndem = true\ndem_cycles = 1.0\ndem_scene = " +
+          nlohmann::json(std::string(SCINCUS_SOURCE_DIR) + "/dem/scenes/tiny_sandfish.toml")
+              .dump() +
+          "\n");
+  const auto result = run_scincus("analyze " + testing::quoted(report() / "results.h5") +
+                                  " --config " + testing::quoted(work / "dem.toml") + " --out " +
+                                  testing::quoted(work / "r") + " --json");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const auto summary = nlohmann::json::parse(result.out);
+  ASSERT_TRUE(summary["dem"]["eta"].is_number()) << summary.dump();
+  EXPECT_GT(summary["dem"]["eta"].get<double>(), 0.0);
+  int predicted = 0;
+  for (const auto& e : summary["electrodes"]) predicted += e["predicted_lag_dem"].is_number();
+  EXPECT_GE(predicted, 3) << summary["electrodes"].dump();
+  const auto file = core::open_trial(work / "r" / "results.h5");
+  EXPECT_TRUE(file.exists("/model/dem/torque"));
+  EXPECT_NE(testing::read_file(work / "r" / "figures" / "phase_lag_vs_position.gp")
+                .find("DEM prediction"),
+            std::string::npos);
+}
+
+TEST_F(AnalyzeEndToEnd, DemWithoutASwimmerSceneIsAClearError) {
+  TempDir work;
+  testing::write_file(work / "no_scene.toml", "[analysis]\ndem = true\n");
+  auto result = run_scincus("analyze " + testing::quoted(report() / "results.h5") + " --config " +
+                            testing::quoted(work / "no_scene.toml") + " --out " +
+                            testing::quoted(work / "r"));
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_NE(result.err.find("analysis.dem_scene"), std::string::npos) << result.err;
+  EXPECT_NE(result.err.find("no_scene.toml"), std::string::npos) << result.err;
+  // A scene with a rod and no swimmer: named, and no output left behind.
+  testing::write_file(work / "rod.toml", "[analysis]\ndem = true\ndem_scene = " +
+                                             nlohmann::json(std::string(SCINCUS_SOURCE_DIR) +
+                                                            "/dem/scenes/tiny_rod_drag.toml")
+                                                 .dump() +
+                                             "\n");
+  result =
+      run_scincus("analyze " + testing::quoted(report() / "results.h5") + " --config " +
+                  testing::quoted(work / "rod.toml") + " --out " + testing::quoted(work / "r"));
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_NE(result.err.find("[swimmer]"), std::string::npos) << result.err;
+  EXPECT_NE(result.err.find("tiny_rod_drag.toml"), std::string::npos) << result.err;
+  EXPECT_FALSE(std::filesystem::exists(work / "r"));
 }
 
 TEST(AnalyzeCommand, BadConfigKeyNamesFileKeyAndLine) {

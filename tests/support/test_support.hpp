@@ -47,6 +47,11 @@ inline std::string read_file(const std::filesystem::path& path) {
   return buffer.str();
 }
 
+inline void write_file(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream stream(path, std::ios::binary);
+  stream << text;
+}
+
 // Runs `scincus <arguments>` through the shell (arguments are passed as written).
 inline CommandResult run_scincus(const std::string& arguments) {
   TempDir scratch;

@@ -1,0 +1,288 @@
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "apps/cli_support.hpp"
+#include "apps/trial_analysis.hpp"
+#include "core/phase.hpp"
+#include "report/csv.hpp"
+
+namespace scincus::apps {
+
+std::string side_name(core::Side side) {
+  return std::string(core::to_string(side));
+}
+
+report::HtmlTable write_analysis_tables(const TrialAnalysis& a,
+                                        const std::filesystem::path& folder) {
+  if (a.wave) {
+    report::CsvTable csv{{"parameter", "value", "se", "units"}, {}};
+    auto add = [&](const char* name, const core::Estimate& e, const char* units) {
+      csv.rows.push_back({name, report::cell(e.value), report::cell(e.se), units});
+    };
+    add("A", a.wave->amplitude_m, "m");
+    add("lambda", a.wave->lambda_m, "m");
+    add("f", a.wave->f_hz, "Hz");
+    add("v_w", a.wave->v_w_m_s, "m/s");
+    add("v_x", a.wave->v_x_m_s, "m/s");
+    add("eta", a.wave->eta, "1");
+    add("A_over_lambda", a.wave->a_over_lambda, "1");
+    csv.rows.push_back({"r2", report::cell(a.wave->r2), "", "1"});
+    report::write_csv(folder / "kinematics.csv", csv);
+  }
+  if (a.in.emg) {
+    report::CsvTable csv{{"channel", "cycle", "onset_s", "offset_s", "duration_s", "area",
+                          "intensity", "normalized_intensity", "open"},
+                         {}};
+    for (const auto& b : a.bursts) {
+      csv.rows.push_back(
+          {a.in.emg->channels[std::size_t(b.channel)].name, b.cycle ? std::to_string(*b.cycle) : "",
+           report::cell(b.onset_s, 9), report::cell(b.offset_s, 9), report::cell(b.duration_s),
+           report::cell(b.area), report::cell(b.intensity), report::cell(b.normalized_intensity),
+           b.open || b.open_onset ? "1" : "0"});
+    }
+    report::write_csv(folder / "bursts.csv", csv);
+  }
+  report::HtmlTable comparison_html{
+      "Measured versus predicted phase lag (cycles)",
+      {"electrode", "s (SVL)", "side", "n cycles", "measured mean", "measured SD", "measured (deg)",
+       "RFT predicted", "residual (measured - RFT)", "DEM predicted"},
+      {},
+      "tables/comparison.csv"};
+  if (!a.measured.empty()) {
+    report::CsvTable csv{{"channel", "s_svl", "s_m", "side", "n_cycles", "measured_lag_mean",
+                          "measured_lag_sd", "measured_lag_deg", "offset_lag_mean",
+                          "predicted_lag_rft", "residual_rft", "predicted_lag_dem"},
+                         {}};
+    report::CsvTable cycles_csv{{"channel", "s_svl", "cycle", "onset_s", "t_max_convex_s",
+                                 "lag_cycles", "offset_lag_cycles"},
+                                {}};
+    for (std::size_t e = 0; e < a.measured.size(); ++e) {
+      const auto& m = a.measured[e];
+      const auto& row = a.table[e];
+      const auto residual = neuromech::residual_rft(row);
+      csv.rows.push_back(
+          {m.electrode.name, report::cell(row.s_svl), report::cell(row.s_m), side_name(row.side),
+           std::to_string(row.n_cycles), report::cell(row.measured_mean),
+           report::cell(row.measured_sd), report::cell(core::cycles_to_degrees(row.measured_mean)),
+           report::cell(m.offset_lag.mean), report::cell(row.predicted_rft.value_or(kNaN)),
+           report::cell(residual.value_or(kNaN)), report::cell(row.predicted_dem.value_or(kNaN))});
+      comparison_html.rows.push_back(
+          {m.electrode.name, report::cell(row.s_svl, 3), side_name(row.side),
+           std::to_string(row.n_cycles), report::cell(row.measured_mean, 3),
+           report::cell(row.measured_sd, 2),
+           report::cell(core::cycles_to_degrees(row.measured_mean), 3),
+           row.predicted_rft ? report::cell(*row.predicted_rft, 3) : "-",
+           residual ? report::cell(*residual, 3) : "-",
+           row.predicted_dem ? report::cell(*row.predicted_dem, 3) : "-"});
+      for (const auto& c : m.cycles) {
+        cycles_csv.rows.push_back(
+            {m.electrode.name, report::cell(row.s_svl), c.cycle ? std::to_string(*c.cycle) : "",
+             report::cell(c.onset_s, 9), report::cell(c.t_max_convex_s, 9),
+             report::cell(c.lag_cycles), report::cell(c.offset_lag_cycles.value_or(kNaN))});
+      }
+    }
+    report::write_csv(folder / "comparison.csv", csv);
+    report::write_csv(folder / "cycles.csv", cycles_csv);
+  }
+  return comparison_html;
+}
+
+nlohmann::json analysis_summary(const TrialAnalysis& a, const std::vector<std::string>& skipped) {
+  nlohmann::json summary;
+  nlohmann::json kinematics = nlohmann::json::object();
+  if (a.wave) {
+    // The same keys as `scincus wave --json`.
+    kinematics = {{"A_mm", number_or_null(a.wave->amplitude_m.value * 1e3)},
+                  {"lambda_mm", number_or_null(a.wave->lambda_m.value * 1e3)},
+                  {"f_hz", number_or_null(a.wave->f_hz.value)},
+                  {"v_w_mm_s", number_or_null(a.wave->v_w_m_s.value * 1e3)},
+                  {"v_x_mm_s", number_or_null(a.wave->v_x_m_s.value * 1e3)},
+                  {"eta", number_or_null(a.wave->eta.value)},
+                  {"a_over_lambda", number_or_null(a.wave->a_over_lambda.value)},
+                  {"r2", number_or_null(a.wave->r2)},
+                  {"A_mm_se", number_or_null(a.wave->amplitude_m.se * 1e3)},
+                  {"lambda_mm_se", number_or_null(a.wave->lambda_m.se * 1e3)},
+                  {"f_hz_se", number_or_null(a.wave->f_hz.se)},
+                  {"eta_se", number_or_null(a.wave->eta.se)},
+                  {"frames", a.wave->frames},
+                  {"markers", a.wave->markers}};
+  }
+  nlohmann::json electrode_json = nlohmann::json::array();
+  for (std::size_t e = 0; e < a.measured.size(); ++e) {
+    const auto& row = a.table[e];
+    electrode_json.push_back(
+        {{"channel", a.measured[e].electrode.name},
+         {"s_svl", row.s_svl},
+         {"side", side_name(row.side)},
+         {"n_cycles", row.n_cycles},
+         {"measured_lag_mean", number_or_null(row.measured_mean)},
+         {"measured_lag_sd", number_or_null(row.measured_sd)},
+         {"predicted_lag_rft",
+          row.predicted_rft ? nlohmann::json(*row.predicted_rft) : nlohmann::json()},
+         {"predicted_lag_dem",
+          row.predicted_dem ? nlohmann::json(*row.predicted_dem) : nlohmann::json()},
+         {"note", a.measured[e].note}});
+  }
+  summary["trial"] = a.source;
+  summary["kinematics"] = kinematics;
+  summary["electrodes"] = electrode_json;
+  summary["v_emg_m_s"] =
+      a.speeds ? number_or_null(a.speeds->emg.speed_m_s.value) : nlohmann::json();
+  summary["v_curvature_m_s"] =
+      a.speeds ? number_or_null(a.speeds->curvature.speed_m_s.value) : nlohmann::json();
+  summary["v_emg_over_v_curvature"] =
+      a.speeds ? number_or_null(a.speeds->ratio.value) : nlohmann::json();
+  if (a.propulsion) {
+    summary["rft"] = {{"eta", a.propulsion->eta},
+                      {"speed_bl_per_cycle", a.propulsion->speed_bl_per_cycle}};
+  }
+  if (a.dem_model) {
+    summary["dem"] = {{"eta", a.dem_model->eta},
+                      {"v_x_m_s", a.dem_model->v_x_m_s},
+                      {"scene", a.dem_model->scene},
+                      {"particles", a.dem_model->particles}};
+  }
+  summary["skipped"] = skipped;
+  return summary;
+}
+
+void write_analysis_html(const TrialAnalysis& a, const AnalysisConfig& config,
+                         const AnalysisOutcome& outcome,
+                         const std::vector<report::FigureFiles>& rendered,
+                         const report::HtmlTable& comparison_html,
+                         const std::filesystem::path& path) {
+  report::HtmlReport html;
+  html.title = "scincus analysis: " + a.trial.filename().string();
+  html.summary = {
+      fmt::format("animal {}, trial {}, medium {}",
+                  a.in.meta.animal.empty() ? "-" : a.in.meta.animal,
+                  a.in.meta.trial.empty() ? "-" : a.in.meta.trial,
+                  a.in.meta.medium.empty() ? "-" : a.in.meta.medium),
+      "Sign convention: " + std::string(core::kCurvatureSign) +
+          ". Phase lag = (t_onset - t_max_convex) / T in cycles, wrapped to (-0.5, 0.5]."};
+  for (const auto& why : outcome.skipped) html.summary.push_back("Skipped: " + why);
+  auto figure_entry = [&](const std::string& name, const std::string& caption) {
+    for (const auto& f : rendered) {
+      if (f.name != name) continue;
+      report::HtmlFigure entry{f.rendered ? "figures/" + name + ".png" : "",
+                               f.rendered ? "figures/" + name + ".svg" : "",
+                               "figures/" + name + ".gp", caption};
+      if (!f.rendered) entry.caption += " (not rendered: " + f.message + ")";
+      return std::optional<report::HtmlFigure>(entry);
+    }
+    return std::optional<report::HtmlFigure>();
+  };
+  {
+    report::HtmlSection section;
+    section.title = "Kinematics";
+    if (a.wave) {
+      report::HtmlTable t{"Travelling-wave fit (estimate ± standard error)",
+                          {"parameter", "value", "SE", "units"},
+                          {},
+                          "tables/kinematics.csv"};
+      auto row = [&](const char* name, const core::Estimate& e, double scale, const char* units) {
+        t.rows.push_back(
+            {name, report::cell(e.value * scale, 4), report::cell(e.se * scale, 2), units});
+      };
+      row("A", a.wave->amplitude_m, 1e3, "mm");
+      row("lambda", a.wave->lambda_m, 1e3, "mm");
+      row("f", a.wave->f_hz, 1, "Hz");
+      row("v_w", a.wave->v_w_m_s, 1e3, "mm/s");
+      row("v_x", a.wave->v_x_m_s, 1e3, "mm/s");
+      row("eta", a.wave->eta, 1, "");
+      row("A / lambda", a.wave->a_over_lambda, 1, "");
+      t.rows.push_back({"R²", report::cell(a.wave->r2, 4), "", ""});
+      section.tables.push_back(t);
+    } else {
+      section.paragraphs.push_back("No kinematics: " +
+                                   (outcome.skipped.empty() ? "" : outcome.skipped.front()));
+    }
+    for (auto [name, caption] : {std::pair{"lateral_displacement_space_time",
+                                           "Lateral displacement of the markers over time"},
+                                 std::pair{"curvature_space_time", "Curvature kappa(s,t)"}}) {
+      if (auto f = figure_entry(name, caption)) section.figures.push_back(*f);
+    }
+    html.sections.push_back(section);
+  }
+  if (a.in.emg) {
+    report::HtmlSection section;
+    section.title = "Muscle activity";
+    report::HtmlTable t{
+        "Bursts per channel",
+        {"channel", "s (SVL)", "side", "bursts", "mean duration (ms)", "mean normalized intensity"},
+        {},
+        "tables/bursts.csv"};
+    for (const auto& e : a.electrodes) {
+      int n = 0;
+      double duration = 0.0, intensity = 0.0;
+      int n_intensity = 0;
+      for (const auto& b : a.bursts) {
+        if (b.channel != e.channel) continue;
+        ++n;
+        duration += b.duration_s;
+        if (std::isfinite(b.normalized_intensity)) {
+          intensity += b.normalized_intensity;
+          ++n_intensity;
+        }
+      }
+      t.rows.push_back({e.name, report::cell(e.s_svl, 3), side_name(e.side), std::to_string(n),
+                        n ? report::cell(1e3 * duration / n, 3) : "-",
+                        n_intensity ? report::cell(intensity / n_intensity, 3) : "-"});
+    }
+    section.tables.push_back(t);
+    if (auto f = figure_entry(
+            "emg_bursts_curvature",
+            "EMG with detected bursts (shaded) over the curvature at the same position")) {
+      section.figures.push_back(*f);
+    }
+    html.sections.push_back(section);
+  }
+  {
+    report::HtmlSection section;
+    section.title = "Phase lag: measured versus predicted";
+    if (!a.measured.empty()) {
+      section.tables.push_back(comparison_html);
+      if (a.speeds) {
+        section.paragraphs.push_back(fmt::format(
+            "v_EMG = {:.4g} ± {:.2g} m/s, v_curvature = {:.4g} ± {:.2g} m/s, v_EMG / v_curvature = "
+            "{:.3f} ± {:.2f}.",
+            a.speeds->emg.speed_m_s.value, a.speeds->emg.speed_m_s.se,
+            a.speeds->curvature.speed_m_s.value, a.speeds->curvature.speed_m_s.se,
+            a.speeds->ratio.value, a.speeds->ratio.se));
+      }
+      if (a.propulsion) {
+        section.paragraphs.push_back(fmt::format(
+            "RFT: eta = {:.3f}, speed = {:.3f} body lengths per cycle ({}).", a.propulsion->eta,
+            a.propulsion->speed_bl_per_cycle, a.propulsion->message));
+      }
+    } else {
+      section.paragraphs.push_back("The comparison was skipped (see the list above).");
+    }
+    for (auto [name, caption] :
+         {std::pair{"phase_lag_vs_position",
+                    "Phase lag versus body position: measured mean ± SD (n cycles), RFT curve"},
+          std::pair{
+              "onset_time_vs_position",
+              "Onset time and maximal-convexity time versus position, with the wave-speed fits"},
+          std::pair{"torque_space_time", "RFT internal torque over one cycle"},
+          std::pair{"eta_speed_vs_a_over_lambda",
+                    "eta and speed versus A/lambda (RFT) with this trial's point"}}) {
+      if (auto f = figure_entry(name, caption)) section.figures.push_back(*f);
+    }
+    html.sections.push_back(section);
+  }
+  {
+    report::HtmlSection section;
+    section.title = "Run";
+    report::HtmlTable t{"Time per step", {"step", "seconds"}, {}, ""};
+    for (const auto& step : outcome.timings)
+      t.rows.push_back({step.step, report::cell(step.seconds, 3)});
+    section.tables.push_back(t);
+    html.sections.push_back(section);
+  }
+  html.settings = config.to_json();
+  report::write_html(path, html);
+}
+
+}  // namespace scincus::apps

@@ -1,0 +1,239 @@
+#include <cmath>
+#include <string>
+
+#include "apps/trial_analysis.hpp"
+#include "core/body_wave.hpp"
+#include "core/error.hpp"
+#include "core/log.hpp"
+#include "core/settings.hpp"
+#include "core/trial_file.hpp"
+#include "neuromech/cycles.hpp"
+#include "neuromech/kinematic_fields.hpp"
+#include "rft_model/force_law.hpp"
+#include "tracking/curvature.hpp"
+#include "tracking/pixel_tracks.hpp"
+#include "tracking/video_input.hpp"
+#include "tracking/video_tracking.hpp"
+#include "tracking/wave_fit.hpp"
+
+namespace scincus::apps {
+namespace fs = std::filesystem;
+namespace tp = core::trial_paths;
+
+namespace {
+
+// ξ from the fitted λ: L = ξ Λ_s with Λ_s the arc length of one wavelength at this A/λ (1 when
+// the fit does not determine it).
+double waves_on_body(const core::WaveParameters& wave, double body_length_m) {
+  const core::BodyWave unit(body_length_m, wave.a_over_lambda.value, 1.0, wave.f_hz.value);
+  const double xi = body_length_m / (wave.lambda_m.value * unit.arc_per_wavelength());
+  return std::isfinite(xi) && xi > 0 ? xi : 1.0;
+}
+
+}  // namespace
+
+void AnalysisSteps::track_markers() {
+  if (!a.in.tracks && a.in.xray) {
+    fs::path video = a.in.xray->source_path;
+    if (video.is_relative()) video = a.trial.parent_path() / video;
+    if (a.in.xray->source_path.empty() || !fs::exists(video)) {
+      skip("tracking: the trial has no /tracking/markers and its video (" +
+           (a.in.xray->source_path.empty() ? std::string("none named") : video.string()) +
+           ") is absent");
+    } else if (!(a.in.xray->fps > 0) || !(a.in.xray->px_per_m > 0)) {
+      skip("tracking: /xray lacks fps or px_per_m");
+    } else {
+      tracking::VideoReader reader(video);
+      const auto result = tracking::track_video(reader, config.tracking);
+      a.in.tracks = tracking::to_lab_frame(result.tracks, a.in.xray->fps, a.in.xray->px_per_m);
+      core::write_tracks(out, *a.in.tracks);
+      core::write_settings(out, "/tracking/settings", config.tracking);
+      out.write_attribute(tp::kTracking, "detected_fraction", result.detected_fraction);
+    }
+  } else if (!a.in.tracks) {
+    skip("tracking: the trial has neither /tracking/markers nor /xray");
+  }
+}
+
+void AnalysisSteps::fit_kinematics() {
+  if (a.in.tracks) {
+    const auto fit = tracking::fit_wave(*a.in.tracks, config.wave_fit, a.source);
+    if (!fit.ok()) core::log().warn("{}: wave fit: {}", a.source, fit.message);
+    tracking::write_wave_fit(out, fit, config.wave_fit);
+    a.wave = fit.wave;
+    a.heading_rad = fit.heading_rad;
+    tracking::CurvatureOptions options = config.curvature;
+    if (options.positions_s_m.empty() && std::isfinite(a.in.meta.body_length_m)) {
+      const int n = config.analysis.curvature_positions;
+      for (int j = 0; j < n; ++j)
+        options.positions_s_m.push_back(a.in.meta.body_length_m * j / (n - 1));
+    }
+    a.curvature = tracking::spline_curvature(*a.in.tracks, options);
+    tracking::write_curvature(out, *a.curvature, tracking::segment_angles(*a.in.tracks));
+  } else if (a.stored_wave) {
+    a.wave = a.stored_wave;
+    a.curvature = a.stored_curvature;
+  } else {
+    skip("kinematics: no marker tracks to fit");
+  }
+}
+
+void AnalysisSteps::detect_bursts() {
+  if (a.in.emg) {
+    const auto analysis = emg::analyze_emg(*a.in.emg, config.emg);
+    a.bursts = analysis.bursts();
+    for (const auto& c : analysis.channels) a.rest_intensity.push_back(c.rest_intensity);
+    core::write_vector(out, "/emg/rest_intensity", a.rest_intensity, a.in.emg->units);
+    core::write_settings(out, "/emg/settings", config.emg);
+    double sum = 0.0;
+    int n = 0;
+    for (const auto& b : a.bursts) {
+      if (std::isfinite(b.normalized_intensity)) {
+        sum += b.normalized_intensity;
+        ++n;
+      }
+    }
+    if (n > 0) outcome.mean_normalized_intensity = sum / n;
+  } else {
+    skip("emg: the trial has no /emg/raw");
+  }
+}
+
+void AnalysisSteps::measure_phase_lags() {
+  if (a.wave && a.curvature) {
+    a.period = neuromech::period_from_wave(*a.wave);
+    outcome.f_hz = a.wave->f_hz.value;
+    outcome.v_x_m_s = a.wave->v_x_m_s.value;
+    outcome.eta = a.wave->eta.value;
+    outcome.lambda_m = a.wave->lambda_m.value;
+  }
+  if (a.in.emg && a.wave && a.curvature) {
+    const auto cycles = neuromech::cut_cycles(*a.wave, *a.curvature);
+    neuromech::assign_cycles(a.bursts, cycles);
+    a.measured = neuromech::measure_phase_lags(*a.curvature, a.period, a.electrodes, a.bursts,
+                                               cycles, config.phase);
+    try {
+      a.speeds = neuromech::estimate_wave_speeds(a.measured, a.period);
+    } catch (const core::SolveError& error) {
+      skip(std::string("wave speeds: ") + error.what());
+    }
+  } else if (!a.in.emg) {
+    skip("comparison: no EMG in the trial (kinematics only)");
+  } else {
+    skip("comparison: no kinematics to compare the EMG with");
+  }
+  if (a.in.emg) core::write_bursts(out, a.bursts);
+}
+
+void AnalysisSteps::predict_with_rft() {
+  if (!config.analysis.rft) {
+    skip("rft: disabled by analysis.rft = false");
+  } else if (!a.wave || !std::isfinite(a.wave->a_over_lambda.value)) {
+    skip("rft: no fitted wave to drive the model");
+  } else if (!std::isfinite(a.in.meta.body_length_m) || !std::isfinite(a.in.meta.svl_m)) {
+    skip("rft: body length or SVL unknown (set /meta or [analysis] body_length_m, svl_m)");
+  } else {
+    rft::Medium medium = config.analysis.medium_file.empty()
+                             ? rft::placeholder_medium()
+                             : rft::load_medium(config.analysis.medium_file);
+    if (std::isfinite(a.in.meta.depth_m) && medium.granular()) medium.depth_m = a.in.meta.depth_m;
+    rft::Body body = config.body;
+    body.length_m = a.in.meta.body_length_m;
+    rft::WaveSpec spec;
+    spec.a_over_lambda = a.wave->a_over_lambda.value;
+    spec.f_hz = a.wave->f_hz.value;
+    spec.xi = waves_on_body(*a.wave, body.length_m);
+    rft::PropulsionOptions options = config.rft;
+    options.svl_over_length = a.in.meta.svl_m / a.in.meta.body_length_m;
+    a.propulsion = rft::solve_propulsion(medium, body, spec, options);
+    if (a.propulsion->termination != rft::Termination::converged) {
+      skip("rft: " + a.propulsion->message);
+      a.propulsion.reset();
+    } else {
+      const core::BodyWave model(body.length_m, spec.a_over_lambda, spec.xi, spec.f_hz);
+      const auto model_curvature = neuromech::model_curvature_field(
+          model, a.propulsion->torque.times_s, a.propulsion->torque.positions_s_m);
+      const double model_period = 1.0 / spec.f_hz;
+      a.predicted = neuromech::predict_phase_lags(a.propulsion->torque, model_curvature,
+                                                  model_period, a.electrodes, config.phase);
+      std::vector<neuromech::Electrode> along;
+      const int n = config.analysis.rft_curve_positions;
+      const auto side = a.electrodes.empty() ? core::Side::left : a.electrodes.front().side;
+      for (int j = 0; j < n; ++j) {
+        const double s = body.length_m * (0.05 + 0.9 * j / std::max(1, n - 1));
+        along.push_back({-1 - j, "", s / a.in.meta.svl_m, s, side});
+      }
+      a.curve = neuromech::predict_phase_lags(a.propulsion->torque, model_curvature, model_period,
+                                              along, config.phase);
+      const std::string group = "/model/rft";
+      out.ensure_group(group);
+      out.write_attribute(group, "eta", a.propulsion->eta);
+      out.write_attribute(group, "speed_bl_per_cycle", a.propulsion->speed_bl_per_cycle);
+      out.write_attribute(group, "medium", medium.name);
+      out.write_attribute(group, "medium_source", medium.source);
+      out.write_attribute(group, "xi", spec.xi);
+      core::write_field(out, group, a.propulsion->torque);
+      core::write_settings(out, group + "/settings", options);
+      if (config.analysis.sweep) {
+        a.sweep = rft::run_sweep(medium, body, spec, options, rft::SweepParameter::a_over_lambda,
+                                 config.analysis.sweep_from, config.analysis.sweep_to,
+                                 config.analysis.sweep_steps);
+      }
+    }
+  }
+}
+
+void AnalysisSteps::predict_with_dem_model() {
+  if (!config.analysis.dem) {
+    skip("dem: not requested (analysis.dem = false)");
+  } else if (!a.wave || !std::isfinite(a.wave->a_over_lambda.value)) {
+    skip("dem: no fitted wave to drive the swimmer");
+  } else if (!std::isfinite(a.in.meta.body_length_m) || !std::isfinite(a.in.meta.svl_m)) {
+    skip("dem: body length or SVL unknown (set /meta or [analysis] body_length_m, svl_m)");
+  } else {
+    DemPredictionInput input;
+    input.scene = config.analysis.dem_scene;
+    input.a_over_lambda = a.wave->a_over_lambda.value;
+    input.xi = waves_on_body(*a.wave, a.in.meta.body_length_m);
+    input.f_hz = a.wave->f_hz.value;
+    input.body_length_m = a.in.meta.body_length_m;
+    input.svl_m = a.in.meta.svl_m;
+    input.cycles = config.analysis.dem_cycles;
+    input.electrodes = a.electrodes;
+    input.curve_positions = config.analysis.rft_curve_positions;
+    if (!a.electrodes.empty()) input.curve_side = a.electrodes.front().side;
+    input.phase = config.phase;
+    a.dem_model = predict_with_dem(input);
+    const std::string group = "/model/dem";
+    out.ensure_group(group);
+    out.write_attribute(group, "eta", a.dem_model->eta);
+    out.write_attribute(group, "v_x_m_s", a.dem_model->v_x_m_s);
+    out.write_attribute(group, "scene", a.dem_model->scene);
+    out.write_attribute(group, "model_length_m", a.dem_model->model_length_m);
+    out.write_attribute(group, "particles", double(a.dem_model->particles));
+    core::write_field(out, group, a.dem_model->torque);
+  }
+}
+
+void AnalysisSteps::compare() {
+  a.table = neuromech::comparison_table(
+      a.measured, a.predicted.empty() ? nullptr : &a.predicted,
+      a.dem_model && !a.dem_model->at_electrodes.empty() ? &a.dem_model->at_electrodes : nullptr);
+  outcome.table = a.table;
+  if (!a.measured.empty()) {
+    core::write_phase_lags(out, a.table);
+    std::vector<double> residuals;
+    for (const auto& row : a.table)
+      residuals.push_back(neuromech::residual_rft(row).value_or(kNaN));
+    core::write_vector(out, "/comparison/residual_rft", residuals, "cycles");
+    if (a.speeds) {
+      out.write_attribute(tp::kComparison, "v_emg_m_s", a.speeds->emg.speed_m_s.value);
+      out.write_attribute(tp::kComparison, "v_curvature_m_s", a.speeds->curvature.speed_m_s.value);
+      out.write_attribute(tp::kComparison, "v_emg_over_v_curvature", a.speeds->ratio.value);
+    }
+    core::write_settings(out, "/comparison/settings", config.phase);
+  }
+  out.flush();
+}
+
+}  // namespace scincus::apps

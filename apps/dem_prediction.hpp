@@ -1,0 +1,41 @@
+#pragma once
+// The DEM step of `scincus analyze`: the configured swimmer scene, driven with the trial's fitted
+// wave (A/λ, ξ, f), gives the joint-torque field τ(s,t) from which neuromech predicts the onset
+// at each electrode, as it does from the RFT torque. The scene keeps its own body and medium;
+// electrodes are placed on the model body at the same fraction of body length as on the animal.
+// Wiring only: the simulation is dem/, the phase lags neuromech/.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/field.hpp"
+#include "core/side.hpp"
+#include "neuromech/phase_lags.hpp"
+
+namespace scincus::apps {
+
+struct DemPredictionInput {
+  std::filesystem::path scene;  // a scene TOML with a [swimmer]
+  double a_over_lambda = 0.0, xi = 1.0, f_hz = 0.0;
+  double body_length_m = 0.0;  // the animal's L (electrode s_m → fraction of the body)
+  double svl_m = 0.0;
+  double cycles = 2.0;  // simulated after the swimmer's amplitude ramp
+  std::vector<neuromech::Electrode> electrodes;
+  int curve_positions = 25;
+  core::Side curve_side = core::Side::left;
+  neuromech::PhaseLagOptions phase;
+};
+
+struct DemPrediction {
+  std::string scene;
+  double eta = 0.0, v_x_m_s = 0.0;
+  double model_length_m = 0.0;
+  int particles = 0;
+  core::Field torque;  // after the ramp, on the model body's arc length
+  std::vector<neuromech::ElectrodeLags> at_electrodes;
+  std::vector<neuromech::ElectrodeLags> along_body;  // for the figure's curve (SVL of the animal)
+};
+
+DemPrediction predict_with_dem(const DemPredictionInput& input);
+
+}  // namespace scincus::apps
