@@ -1,5 +1,6 @@
 // scincus track INPUT: x-ray video (container, image folder or printf pattern) to marker tracks;
 // scincus track --import FILE --format ...: a digitizing tool's 2D points to the same tracks.
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -30,6 +31,7 @@ struct TrackArguments {
   std::string method = "centroid";
   std::string out;
   std::string csv;
+  std::string seed_csv;
   bool json = false;
   tracking::VideoTrackingOptions options;
 };
@@ -54,6 +56,9 @@ void check_arguments(const TrackArguments& args) {
   if (!args.import_file.empty() && !args.input.empty()) {
     throw core::InputError("", "INPUT", args.input, "either INPUT or --import FILE, not both");
   }
+  if (!args.import_file.empty() && !args.seed_csv.empty()) {
+    throw core::InputError("", "--seed-csv", args.seed_csv, "only with a video INPUT");
+  }
   if (!args.import_file.empty() && args.format.empty()) {
     throw core::InputError("", "--format", "missing", "xmalab, dltdv or dlc with --import");
   }
@@ -62,6 +67,21 @@ void check_arguments(const TrackArguments& args) {
 TrackSummary track_from_video(TrackArguments& args) {
   if (!tracking::parse(args.method, args.options.detection.method)) {
     throw core::InputError("", "--method", args.method, "centroid or gaussian");
+  }
+  if (!args.seed_csv.empty()) {
+    // Seeds: frame 0 of a TRACKS.csv (e.g. a digitizer's points via `track --import ... --csv`).
+    const tracking::PixelTracks seeds = tracking::read_tracks_csv(args.seed_csv);
+    if (seeds.frames() < 1 || seeds.markers() < 1) {
+      throw core::InputError(args.seed_csv, "frame 0", "no rows", "one row per marker");
+    }
+    args.options.seeds_px.clear();
+    for (int j = 0; j < seeds.markers(); ++j) {
+      if (!std::isfinite(seeds.x_px(0, j)) || !std::isfinite(seeds.y_px(0, j))) {
+        throw core::InputError(args.seed_csv, fmt::format("frame 0, marker {}", j), "missing",
+                               "a position for every marker in frame 0");
+      }
+      args.options.seeds_px.emplace_back(seeds.x_px(0, j), seeds.y_px(0, j));
+    }
   }
   tracking::VideoReader reader(args.input);
   auto result = tracking::track_video(reader, args.options);
@@ -162,6 +182,10 @@ void add_track_command(CLI::App& app) {
       ->capture_default_str();
   command->add_option("--out", args->out, "Trial file to write or add /tracking to");
   command->add_option("--csv", args->csv, "TRACKS.csv: frame,marker,x_px,y_px,quality");
+  command->add_option("--seed-csv", args->seed_csv,
+                      "TRACKS.csv whose frame 0 seeds the markers (their order is kept)");
+  command->add_option("--gate-px", o.linking.gate_px,
+                      "Gating radius around a prediction, px (default: one diameter)");
   command->add_flag("--json", args->json,
                     "Print frames, markers, detected_fraction, identity_breaks");
   command->callback([args] { run_track(*args); });

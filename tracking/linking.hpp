@@ -44,6 +44,7 @@ class Linker {
 
   int tracks() const { return int(tracks_.size()); }
   Eigen::Vector2d predict(int track, int frame) const;
+  int last_frame(int track) const { return tracks_[std::size_t(track)].last_frame; }
   // Assigns detections of `frame` (frames must increase); returns the detection index per track
   // (−1 where missing) and updates the tracks.
   std::vector<int> link(int frame, const std::vector<Detection>& detections);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <ceres/ceres.h>
 #include <fmt/format.h>
@@ -20,7 +21,8 @@ namespace {
 // (markers cover a small fraction of the frame, so they barely move either statistic).
 void robust_level(const cv::Mat& image, double& median, double& sd) {
   std::vector<float> values;
-  const int step = std::max(1, int(std::sqrt(double(image.total()) / 16384.0)));
+  // ~4096 samples: the MAD's relative standard error is then ≈ 2 %.
+  const int step = std::max(1, int(std::sqrt(double(image.total()) / 4096.0)));
   values.reserve(image.total() / std::size_t(step * step) + 16);
   for (int y = step / 2; y < image.rows; y += step) {
     const auto* row = image.ptr<float>(y);
@@ -38,17 +40,39 @@ void robust_level(const cv::Mat& image, double& median, double& sd) {
   sd = std::max(1.4826 * double(*mid), 1e-12);
 }
 
-// c = a exp(−((x−x0)² + (y−y0)²) / (2 s²)) + b on one pixel.
-struct GaussianResidual {
-  GaussianResidual(double x, double y, double value) : x_(x), y_(y), value_(value) {}
-  template <class T>
-  bool operator()(const T* p, T* residual) const {
-    const T dx = T(x_) - p[0], dy = T(y_) - p[1];
-    const T s2 = p[2] * p[2];
-    residual[0] = p[3] * exp(-(dx * dx + dy * dy) / (T(2) * s2)) + p[4] - T(value_);
+// c = a exp(−((x−x0)² + (y−y0)²) / (2 s²)) + b over a window of pixels, as one residual block
+// with the analytic Jacobian (one block per pixel with automatic derivatives cost ~10× more).
+class GaussianSpotResidual final : public ceres::CostFunction {
+ public:
+  GaussianSpotResidual(std::vector<double> x, std::vector<double> y, std::vector<double> value)
+      : x_(std::move(x)), y_(std::move(y)), value_(std::move(value)) {
+    set_num_residuals(int(x_.size()));
+    mutable_parameter_block_sizes()->push_back(5);
+  }
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    const double* p = parameters[0];
+    const double inv_s2 = 1.0 / (p[2] * p[2]);
+    for (std::size_t i = 0; i < x_.size(); ++i) {
+      const double dx = x_[i] - p[0], dy = y_[i] - p[1];
+      const double r2 = dx * dx + dy * dy;
+      const double g = std::exp(-0.5 * r2 * inv_s2);
+      residuals[i] = p[3] * g + p[4] - value_[i];
+      if (jacobians && jacobians[0]) {
+        double* J = jacobians[0] + 5 * i;
+        const double ag = p[3] * g;
+        J[0] = ag * dx * inv_s2;
+        J[1] = ag * dy * inv_s2;
+        J[2] = ag * r2 * inv_s2 / p[2];
+        J[3] = g;
+        J[4] = 1.0;
+      }
+    }
     return true;
   }
-  double x_, y_, value_;
+
+ private:
+  std::vector<double> x_, y_, value_;
 };
 
 }  // namespace
@@ -94,65 +118,154 @@ void validate(const DetectionOptions& o) {
   if (!(o.tolerance_px > 0)) bad_option("tolerance_px", o.tolerance_px, "positive");
 }
 
+namespace {
+
+// Gaussian kernel of SD sigma, 2 ceil(3 sigma) + 1 taps (at least 3), as a CV_32F column.
+cv::Mat gaussian_kernel(double sigma) {
+  const int half = std::max(1, int(std::ceil(3.0 * sigma)));
+  return cv::getGaussianKernel(2 * half + 1, sigma, CV_32F);
+}
+
+// Frame to CV_32F (no copy when it already is).
+cv::Mat as_float(const cv::Mat& image) {
+  if (image.depth() == CV_32F) return image;
+  cv::Mat f;
+  image.convertTo(f, CV_32F);
+  return f;
+}
+
+// A full-frame CV_32F buffer from this thread's pool: one no PreparedFrame holds any more (its
+// reference count back to the pool's own), else a new one. Reusing them spares the page faults
+// of a fresh megabyte per frame, of which the lazy tiles touch only a little.
+cv::Mat pooled_buffer(cv::Size size) {
+  thread_local std::vector<cv::Mat> pool;
+  for (auto& m : pool) {
+    if (m.size() == size && m.u != nullptr && m.u->refcount == 1) return m;
+  }
+  if (pool.size() >= 8) pool.erase(pool.begin());
+  pool.emplace_back(size, CV_32F);
+  return pool.back();
+}
+
+}  // namespace
+
 MarkerDetector::MarkerDetector(const DetectionOptions& options) : options_(options) {
   validate(options_);
+  const double d = options_.marker_diameter_px;
+  const double sigma = options_.effective_bandpass_sigma();
+  bandpass_kernel_ = gaussian_kernel(sigma);
+  // pyrDown's 5-tap kernel has variance 1 px² at its input scale; the search band-pass adds the
+  // rest, so the search image is the full-resolution band-pass sampled at every second pixel.
+  search_scale_ = d >= 4.0 ? 2 : 1;
+  search_kernel_ = search_scale_ == 1
+                       ? bandpass_kernel_
+                       : gaussian_kernel(std::sqrt(std::max(sigma * sigma - 1.0, 0.25)) / 2.0);
+  background_scale_ = 2;
+  while (2 * background_scale_ <= d && background_scale_ < 16) background_scale_ *= 2;
+  background_scale_ = std::max(background_scale_, search_scale_);
 }
+
+namespace {
+[[noreturn]] void bad_frame(const cv::Mat& frame) {
+  throw core::InputError("", "frame", frame.empty() ? "empty" : "several channels",
+                         "one grey channel");
+}
+}  // namespace
 
 PreparedFrame MarkerDetector::prepare(const cv::Mat& frame) const {
-  if (frame.empty() || frame.channels() != 1) {
-    throw core::InputError("", "frame", frame.empty() ? "empty" : "several channels",
-                           "one grey channel");
-  }
-  cv::Mat f;
-  frame.convertTo(f, CV_32F);
-  // Background that keeps the soft-tissue body but not the markers: a grey closing (which fills
-  // dark features narrower than the structuring element) at half resolution, then smoothed.
-  const double d = options_.marker_diameter_px;
-  cv::Mat half;
-  cv::resize(f, half, cv::Size((f.cols + 1) / 2, (f.rows + 1) / 2), 0, 0, cv::INTER_AREA);
-  const int k = 2 * int(std::ceil(0.5 * (0.5 * d + 1.5))) + 1;  // odd, > marker at half scale
-  const cv::Mat element = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, k));
-  cv::morphologyEx(half, half, cv::MORPH_CLOSE, element);
-  const double smooth = 0.25 * options_.effective_background_sigma();
-  cv::GaussianBlur(half, half, cv::Size(), smooth);
-  cv::Mat background;
-  cv::resize(half, background, f.size(), 0, 0, cv::INTER_LINEAR);
-
+  if (frame.empty() || frame.channels() != 1) bad_frame(frame);
   PreparedFrame prepared;
-  cv::Mat& c = prepared.contrast;
-  c.create(f.size(), CV_32F);
-  for (int y = 0; y < f.rows; ++y) {
-    const auto* fi = f.ptr<float>(y);
-    const auto* bi = background.ptr<float>(y);
-    auto* ci = c.ptr<float>(y);
-    for (int x = 0; x < f.cols; ++x) ci[x] = bi[x] > 0 ? 1.0f - fi[x] / bi[x] : 0.0f;
-  }
-  cv::GaussianBlur(c, prepared.bandpass, cv::Size(), options_.effective_bandpass_sigma());
-  double median = 0, sd = 1;
-  robust_level(prepared.bandpass, median, sd);
-  prepared.bandpass -= median;
-  prepared.noise_sd = sd;
-  return prepared;
-}
+  prepared.image_ = frame;
+  prepared.kernel_ = bandpass_kernel_;
+  const double d = options_.marker_diameter_px;
 
-std::vector<Detection> MarkerDetector::detect(const PreparedFrame& frame, int max_count) const {
-  const cv::Mat& bp = frame.bandpass;
-  const float threshold = float(options_.threshold_snr * frame.noise_sd);
-  const int r = std::max(1, int(std::lround(0.5 * options_.marker_diameter_px)));
-  struct Peak {
-    float value;
-    int x, y;
-  };
-  std::vector<Peak> peaks;
-  for (int y = 0; y < bp.rows; ++y) {
-    const auto* row = bp.ptr<float>(y);
-    for (int x = 0; x < bp.cols; ++x) {
+  // Search level: the frame, or one pyrDown of it.
+  cv::Mat level;
+  if (search_scale_ == 2) {
+    cv::pyrDown(frame, level);
+  } else {
+    level = frame;
+  }
+  // Background: pyramid down to background_scale_, a grey closing that fills dark features
+  // narrower than the structuring element (the markers but not the soft-tissue body), then further
+  // down the pyramid while a level stays finer than the background's SD, and a Gaussian for the
+  // rest of that SD (pyrDown from scale s adds variance s² px²).
+  cv::Mat small = level;
+  int scale = search_scale_;
+  while (scale < background_scale_ && small.cols >= 16 && small.rows >= 16) {
+    cv::pyrDown(small, small);
+    scale *= 2;
+  }
+  cv::Mat background = as_float(small);
+  if (background.data == frame.data) background = background.clone();
+  const double d_small = d / scale;
+  const int k = 2 * int(std::ceil(0.5 * d_small)) + 1;  // odd, wider than the marker
+  cv::morphologyEx(background, background, cv::MORPH_CLOSE,
+                   cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, k)));
+  // Smoothing of the closed background, full-resolution px: half the background SD (the closing
+  // has removed the markers already; a tighter background follows the body's edges).
+  const double bg_sigma = 0.5 * options_.effective_background_sigma();
+  double variance = 0.0;
+  while (2.0 * scale <= bg_sigma && background.cols >= 16 && background.rows >= 16) {
+    cv::pyrDown(background, background);
+    variance += double(scale) * scale;
+    scale *= 2;
+  }
+  const double rest = std::sqrt(std::max(bg_sigma * bg_sigma - variance, 0.0)) / scale;
+  if (rest > 0.3) cv::GaussianBlur(background, background, cv::Size(), rest);
+  prepared.background_ = background;
+  prepared.background_scale_x_ = double(frame.cols) / background.cols;
+  prepared.background_scale_y_ = double(frame.rows) / background.rows;
+
+  // Search band-pass: contrast at the search level, low-passed.
+  cv::Mat level_background;
+  cv::resize(background, level_background, level.size(), 0, 0, cv::INTER_LINEAR);
+  cv::Mat contrast = as_float(level);
+  if (contrast.data == frame.data) contrast = contrast.clone();
+  for (int y = 0; y < contrast.rows; ++y) {
+    auto* ci = contrast.ptr<float>(y);
+    const auto* bi = level_background.ptr<float>(y);
+    for (int x = 0; x < contrast.cols; ++x) ci[x] = bi[x] > 0 ? 1.0f - ci[x] / bi[x] : 0.0f;
+  }
+  cv::Mat search;
+  cv::sepFilter2D(contrast, search, CV_32F, search_kernel_, search_kernel_);
+  double median = 0, sd = 1;
+  robust_level(search, median, sd);
+  prepared.median_ = median;
+  prepared.noise_sd_ = sd;
+
+  const int tile = PreparedFrame::kTile;
+  prepared.tiles_x_ = (frame.cols + tile - 1) / tile;
+  prepared.tiles_y_ = (frame.rows + tile - 1) / tile;
+  const std::size_t tiles = std::size_t(prepared.tiles_x_) * std::size_t(prepared.tiles_y_);
+  if (search_scale_ == 1) {
+    // The search images are the full-resolution ones.
+    prepared.contrast_ = contrast;
+    prepared.bandpass_ = search - median;
+    prepared.contrast_done_.assign(tiles, 1);
+    prepared.bandpass_done_.assign(tiles, 1);
+  } else {
+    prepared.contrast_ = pooled_buffer(frame.size());
+    prepared.bandpass_ = pooled_buffer(frame.size());
+    prepared.contrast_done_.assign(tiles, 0);
+    prepared.bandpass_done_.assign(tiles, 0);
+  }
+
+  // Candidates: blob-like local maxima above the threshold.
+  const float threshold = float(median + options_.threshold_snr * sd);
+  const int r = std::max(1, int(std::lround(0.5 * d / search_scale_)));
+  // tr² / det of a 2 × 2 Hessian with eigenvalue ratio e is (e + 1)² / e.
+  const double e = options_.max_elongation;
+  const double max_tr2_det = (e + 1) * (e + 1) / e;
+  for (int y = 0; y < search.rows; ++y) {
+    const auto* row = search.ptr<float>(y);
+    for (int x = 0; x < search.cols; ++x) {
       const float v = row[x];
       if (v <= threshold) continue;
       bool is_max = true;
-      for (int yy = std::max(0, y - r); yy <= std::min(bp.rows - 1, y + r) && is_max; ++yy) {
-        const auto* other = bp.ptr<float>(yy);
-        for (int xx = std::max(0, x - r); xx <= std::min(bp.cols - 1, x + r); ++xx) {
+      for (int yy = std::max(0, y - r); yy <= std::min(search.rows - 1, y + r) && is_max; ++yy) {
+        const auto* other = search.ptr<float>(yy);
+        for (int xx = std::max(0, x - r); xx <= std::min(search.cols - 1, x + r); ++xx) {
           // Ties go to the first in raster order, so a flat top yields one peak.
           const bool before = yy < y || (yy == y && xx < x);
           if (other[xx] > v || (before && other[xx] == v)) {
@@ -161,18 +274,116 @@ std::vector<Detection> MarkerDetector::detect(const PreparedFrame& frame, int ma
           }
         }
       }
-      if (is_max) peaks.push_back({v, x, y});
+      if (!is_max) continue;
+      if (x > 0 && y > 0 && x + 1 < search.cols && y + 1 < search.rows) {
+        const auto* up = search.ptr<float>(y - 1);
+        const auto* down = search.ptr<float>(y + 1);
+        const double dxx = double(row[x + 1]) + row[x - 1] - 2.0 * v;
+        const double dyy = double(down[x]) + up[x] - 2.0 * v;
+        const double dxy = 0.25 * (double(down[x + 1]) - down[x - 1] - up[x + 1] + up[x - 1]);
+        const double det = dxx * dyy - dxy * dxy, tr = dxx + dyy;
+        if (!(det > 0) || tr * tr > max_tr2_det * det) continue;  // saddle or ridge
+      }
+      prepared.peaks_.push_back({float(v - median), x * search_scale_, y * search_scale_});
     }
   }
-  std::sort(peaks.begin(), peaks.end(), [](const Peak& a, const Peak& b) {
+  std::sort(prepared.peaks_.begin(), prepared.peaks_.end(), [](const auto& a, const auto& b) {
     return a.value != b.value ? a.value > b.value : (a.y != b.y ? a.y < b.y : a.x < b.x);
   });
-  if (max_count > 0 && int(peaks.size()) > max_count) peaks.resize(std::size_t(max_count));
+  return prepared;
+}
+
+const cv::Mat& PreparedFrame::bandpass(cv::Rect rect) const {
+  ensure(bandpass_done_, rect, true);
+  return bandpass_;
+}
+
+const cv::Mat& PreparedFrame::contrast(cv::Rect rect) const {
+  ensure(contrast_done_, rect, false);
+  return contrast_;
+}
+
+void PreparedFrame::ensure(std::vector<unsigned char>& done, cv::Rect rect, bool bandpass) const {
+  rect &= cv::Rect(0, 0, cols(), rows());
+  if (rect.empty()) return;
+  const int tx0 = rect.x / kTile, tx1 = (rect.x + rect.width - 1) / kTile;
+  const int ty0 = rect.y / kTile, ty1 = (rect.y + rect.height - 1) / kTile;
+  bool missing = false;
+  for (int ty = ty0; ty <= ty1 && !missing; ++ty) {
+    for (int tx = tx0; tx <= tx1; ++tx) {
+      if (!done[std::size_t(ty * tiles_x_ + tx)]) {
+        missing = true;
+        break;
+      }
+    }
+  }
+  if (!missing) return;
+  const cv::Rect tiles =
+      cv::Rect(tx0 * kTile, ty0 * kTile, (tx1 - tx0 + 1) * kTile, (ty1 - ty0 + 1) * kTile) &
+      cv::Rect(0, 0, cols(), rows());
+  if (bandpass) {
+    // The filter of a sub-matrix reads its halo from the parent matrix (OpenCV extrapolates
+    // only beyond the parent's edge), so the halo's contrast must be there.
+    const int halo = kernel_.rows / 2;
+    ensure(
+        contrast_done_,
+        cv::Rect(tiles.x - halo, tiles.y - halo, tiles.width + 2 * halo, tiles.height + 2 * halo),
+        false);
+    cv::Mat out = bandpass_(tiles);
+    cv::sepFilter2D(contrast_(tiles), out, CV_32F, kernel_, kernel_, cv::Point(-1, -1), -median_);
+  } else {
+    fill_contrast(tiles);
+  }
+  for (int ty = ty0; ty <= ty1; ++ty) {
+    for (int tx = tx0; tx <= tx1; ++tx) done[std::size_t(ty * tiles_x_ + tx)] = 1;
+  }
+}
+
+void PreparedFrame::fill_contrast(cv::Rect rect) const {
+  // 1 − I / B with B interpolated bilinearly from the background as cv::resize does
+  // (INTER_LINEAR: source coordinate (x + 0.5) / scale − 0.5, clamped).
+  const cv::Mat values = as_float(image_(rect));
+  const int bw = background_.cols, bh = background_.rows;
+  std::vector<int> x0(std::size_t(rect.width));
+  std::vector<float> fx(std::size_t(rect.width));
+  for (int i = 0; i < rect.width; ++i) {
+    const double sx = std::clamp((rect.x + i + 0.5) / background_scale_x_ - 0.5, 0.0, bw - 1.0);
+    x0[std::size_t(i)] = std::min(int(sx), bw - 2 >= 0 ? bw - 2 : 0);
+    fx[std::size_t(i)] = float(sx - x0[std::size_t(i)]);
+  }
+  for (int j = 0; j < rect.height; ++j) {
+    const double sy = std::clamp((rect.y + j + 0.5) / background_scale_y_ - 0.5, 0.0, bh - 1.0);
+    const int y0 = std::min(int(sy), std::max(0, bh - 2));
+    const float fy = float(sy - y0);
+    const auto* b0 = background_.ptr<float>(y0);
+    const auto* b1 = background_.ptr<float>(std::min(y0 + 1, bh - 1));
+    const auto* v = values.ptr<float>(j);
+    auto* c = contrast_.ptr<float>(rect.y + j) + rect.x;
+    for (int i = 0; i < rect.width; ++i) {
+      const int a = x0[std::size_t(i)], a1 = std::min(a + 1, bw - 1);
+      const float t = fx[std::size_t(i)];
+      const float top = b0[a] + t * (b0[a1] - b0[a]);
+      const float bottom = b1[a] + t * (b1[a1] - b1[a]);
+      const float b = top + fy * (bottom - top);
+      c[i] = b > 0 ? 1.0f - v[i] / b : 0.0f;
+    }
+  }
+}
+
+std::vector<Detection> MarkerDetector::detect(const PreparedFrame& frame, int max_count) const {
   std::vector<Detection> detections;
-  detections.reserve(peaks.size());
-  for (const auto& peak : peaks) {
+  const double min_separation = 0.5 * options_.marker_diameter_px;
+  for (const auto& peak : frame.peaks_) {
+    if (max_count > 0 && int(detections.size()) >= max_count) break;
     Detection detection = localize(frame, peak.x, peak.y);
-    detection.snr = peak.value / frame.noise_sd;
+    // Two search peaks on one marker converge to the same place: keep the stronger.
+    bool duplicate = false;
+    for (const auto& other : detections) {
+      duplicate = duplicate || std::hypot(other.x_px - detection.x_px,
+                                          other.y_px - detection.y_px) < min_separation;
+    }
+    if (duplicate) continue;
+    detection.snr = peak.value / frame.noise_sd();
     detection.quality = float(1.0 - std::exp(-detection.snr / 10.0));
     detections.push_back(detection);
   }
@@ -182,34 +393,99 @@ std::vector<Detection> MarkerDetector::detect(const PreparedFrame& frame, int ma
 Detection MarkerDetector::localize(const PreparedFrame& frame, double x_px, double y_px) const {
   Detection detection = centroid(frame, x_px, y_px);
   if (options_.method == LocalizationMethod::gaussian) gaussian_fit(frame, detection);
-  const int xi = std::clamp(int(std::lround(detection.x_px)), 0, frame.bandpass.cols - 1);
-  const int yi = std::clamp(int(std::lround(detection.y_px)), 0, frame.bandpass.rows - 1);
-  detection.snr = frame.bandpass.at<float>(yi, xi) / frame.noise_sd;
+  const int xi = std::clamp(int(std::lround(detection.x_px)), 0, frame.cols() - 1);
+  const int yi = std::clamp(int(std::lround(detection.y_px)), 0, frame.rows() - 1);
+  detection.snr = frame.bandpass(cv::Rect(xi, yi, 1, 1)).at<float>(yi, xi) / frame.noise_sd();
   detection.quality = float(1.0 - std::exp(-std::max(0.0, detection.snr) / 10.0));
   return detection;
+}
+
+std::vector<Detection> MarkerDetector::search_near(const PreparedFrame& frame, double x_px,
+                                                   double y_px, double radius_px, double min_snr,
+                                                   int max_count) const {
+  const int r = int(std::ceil(radius_px)) + 1;  // one more for the 3 × 3 comparison
+  const int cx = int(std::lround(x_px)), cy = int(std::lround(y_px));
+  const cv::Rect area =
+      cv::Rect(cx - r, cy - r, 2 * r + 1, 2 * r + 1) & cv::Rect(0, 0, frame.cols(), frame.rows());
+  std::vector<Detection> found;
+  if (area.empty()) return found;
+  const cv::Mat& bp = frame.bandpass(area);
+  const float floor = float(min_snr * frame.noise_sd());
+  struct Peak {
+    float value;
+    int x, y;
+  };
+  std::vector<Peak> peaks;
+  for (int y = area.y; y < area.y + area.height; ++y) {
+    const auto* row = bp.ptr<float>(y);
+    for (int x = area.x; x < area.x + area.width; ++x) {
+      const double dx = x - x_px, dy = y - y_px;
+      const float v = row[x];
+      if (v <= floor || dx * dx + dy * dy > radius_px * radius_px) continue;
+      bool is_max = true;
+      for (int yy = std::max(area.y, y - 1); yy <= std::min(area.y + area.height - 1, y + 1);
+           ++yy) {
+        const auto* other = bp.ptr<float>(yy);
+        for (int xx = std::max(area.x, x - 1); xx <= std::min(area.x + area.width - 1, x + 1);
+             ++xx) {
+          const bool before = yy < y || (yy == y && xx < x);
+          if (other[xx] > v || (before && other[xx] == v)) is_max = false;
+        }
+      }
+      if (is_max) peaks.push_back({v, x, y});
+    }
+  }
+  std::sort(peaks.begin(), peaks.end(),
+            [](const Peak& a, const Peak& b) { return a.value > b.value; });
+  for (const auto& peak : peaks) {
+    if (int(found.size()) >= max_count) break;
+    Detection detection = localize(frame, peak.x, peak.y);
+    if (std::hypot(detection.x_px - peak.x, detection.y_px - peak.y) >
+        0.5 * options_.marker_diameter_px) {
+      detection.x_px = peak.x, detection.y_px = peak.y;  // wandered off a weak peak
+    }
+    found.push_back(detection);
+  }
+  return found;
 }
 
 Detection MarkerDetector::centroid(const PreparedFrame& frame, double x_px, double y_px) const {
   // Iterative Gaussian-windowed centroid: x ← Σ w_i b_i x_i / Σ w_i b_i with the window w centred
   // on the current estimate. Its fixed point is a stationary point of the band-pass correlated
   // with the window, which for a symmetric marker is its centre (no pixel-locking, unlike a hard
-  // circular mask).
-  const cv::Mat& bp = frame.bandpass;
+  // circular mask). The window is separable, so its weights cost 2 (2h + 1) exponentials.
   const double sw = options_.effective_window_sigma();
   const double inv2 = 1.0 / (2 * sw * sw);
   const int h = int(std::ceil(2.5 * sw));
+  std::vector<double> wx(std::size_t(2 * h + 1)), wy(std::size_t(2 * h + 1));
   double x = x_px, y = y_px;
   for (int it = 0; it < options_.max_iterations; ++it) {
     const int cx = int(std::lround(x)), cy = int(std::lround(y));
+    const cv::Rect window =
+        cv::Rect(cx - h, cy - h, 2 * h + 1, 2 * h + 1) & cv::Rect(0, 0, frame.cols(), frame.rows());
+    if (window.empty()) break;
+    const cv::Mat& bp = frame.bandpass(window);
+    for (int i = 0; i < window.width; ++i) {
+      const double dx = window.x + i - x;
+      wx[std::size_t(i)] = std::exp(-dx * dx * inv2);
+    }
+    for (int j = 0; j < window.height; ++j) {
+      const double dy = window.y + j - y;
+      wy[std::size_t(j)] = std::exp(-dy * dy * inv2);
+    }
     double sum = 0, sx = 0, sy = 0;
-    for (int yy = std::max(0, cy - h); yy <= std::min(bp.rows - 1, cy + h); ++yy) {
-      const auto* row = bp.ptr<float>(yy);
-      const double dy = yy - y;
-      for (int xx = std::max(0, cx - h); xx <= std::min(bp.cols - 1, cx + h); ++xx) {
-        const double dx = xx - x;
-        const double w = std::exp(-(dx * dx + dy * dy) * inv2) * row[xx];
-        sum += w, sx += w * dx, sy += w * dy;
+    for (int j = 0; j < window.height; ++j) {
+      const auto* row = bp.ptr<float>(window.y + j) + window.x;
+      const double dy = window.y + j - y;
+      double row_sum = 0, row_sx = 0;
+      for (int i = 0; i < window.width; ++i) {
+        const double w = wx[std::size_t(i)] * row[i];
+        row_sum += w;
+        row_sx += w * (window.x + i - x);
       }
+      sum += wy[std::size_t(j)] * row_sum;
+      sx += wy[std::size_t(j)] * row_sx;
+      sy += wy[std::size_t(j)] * row_sum * dy;
     }
     if (!(sum > 0)) break;
     double step_x = sx / sum, step_y = sy / sum;
@@ -227,27 +503,30 @@ Detection MarkerDetector::centroid(const PreparedFrame& frame, double x_px, doub
 }
 
 void MarkerDetector::gaussian_fit(const PreparedFrame& frame, Detection& detection) const {
-  const cv::Mat& c = frame.contrast;
   const double radius = 0.5 * options_.marker_diameter_px;
   const int h = int(std::ceil(radius + 2.5));
   const int cx = int(std::lround(detection.x_px)), cy = int(std::lround(detection.y_px));
-  if (cx - h < 0 || cy - h < 0 || cx + h >= c.cols || cy + h >= c.rows) return;  // keep centroid
+  if (cx - h < 0 || cy - h < 0 || cx + h >= frame.cols() || cy + h >= frame.rows()) {
+    return;  // keep the centroid
+  }
+  const cv::Mat& c = frame.contrast(cv::Rect(cx - h, cy - h, 2 * h + 1, 2 * h + 1));
   double p[5] = {detection.x_px, detection.y_px, std::sqrt(radius * radius / 4 + 0.64), 0.0, 0.0};
   double peak = 0, edge = 0;
   int edge_count = 0;
-  ceres::Problem::Options problem_options;
-  problem_options.enable_fast_removal = false;
-  ceres::Problem problem(problem_options);
+  std::vector<double> xs, ys, values;
   for (int y = cy - h; y <= cy + h; ++y) {
     for (int x = cx - h; x <= cx + h; ++x) {
       const double v = c.at<float>(y, x);
       if (std::abs(x - cx) == h || std::abs(y - cy) == h) edge += v, ++edge_count;
       if (x == cx && y == cy) peak = v;
-      problem.AddResidualBlock(
-          new ceres::AutoDiffCostFunction<GaussianResidual, 1, 5>(new GaussianResidual(x, y, v)),
-          nullptr, p);
+      xs.push_back(x);
+      ys.push_back(y);
+      values.push_back(v);
     }
   }
+  ceres::Problem problem;
+  problem.AddResidualBlock(
+      new GaussianSpotResidual(std::move(xs), std::move(ys), std::move(values)), nullptr, p);
   p[4] = edge / std::max(1, edge_count);
   p[3] = peak - p[4];
   ceres::Solver::Options solver;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -11,6 +12,9 @@
 #include "tracking/body_ordering.hpp"
 
 namespace scincus::tracking {
+namespace {
+constexpr double kStrongFraction = 0.6;  // see strong_count
+}  // namespace
 
 void validate(const VideoTrackingOptions& o) {
   if (o.markers < 0 || o.markers > 1000) {
@@ -19,13 +23,133 @@ void validate(const VideoTrackingOptions& o) {
   if (o.search_frames < 1) {
     throw core::InputError("", "search_frames", std::to_string(o.search_frames), "at least 1");
   }
+  if (!o.seeds_px.empty() && o.markers != 0 && o.markers != int(o.seeds_px.size())) {
+    throw core::InputError("", "--markers", std::to_string(o.markers),
+                           fmt::format("the number of seeds ({}) or nothing", o.seeds_px.size()));
+  }
+  for (const auto& seed : o.seeds_px) {
+    if (!seed.allFinite()) {
+      throw core::InputError("", "seed", fmt::format("({}, {})", seed.x(), seed.y()),
+                             "finite first-frame positions");
+    }
+  }
+  if (!(o.seed_min_snr > 0)) {
+    throw core::InputError("", "seed_min_snr", core::format_value(o.seed_min_snr), "positive");
+  }
   validate(o.detection);
   validate(o.linking);
 }
 
+namespace {
+
+// Markers in one frame's detections (strongest first) when their number is not given: those
+// within a factor of the strongest ones (the median of the top three), because the markers share
+// one size and material, while what else passes the threshold (the body's tapering snout and
+// tail tip, grain) is weaker. On the synthetic trials (CNR ≥ 5) the markers stand ≥ 10 noise SDs
+// and the rest ≤ 8 with the strongest at ≈ 13; at lower contrast the count needs --markers.
+int strong_count(const std::vector<Detection>& detections, double threshold_snr) {
+  if (detections.empty()) return 0;
+  std::vector<double> top;
+  for (std::size_t i = 0; i < std::min<std::size_t>(3, detections.size()); ++i) {
+    top.push_back(detections[i].snr);
+  }
+  std::sort(top.begin(), top.end());
+  const double floor = std::max(threshold_snr, kStrongFraction * top[top.size() / 2]);
+  int count = 0;
+  for (const auto& d : detections) count += d.snr >= floor;
+  return count;
+}
+
+// Seeded tracking (see the header): every track searches near its prediction.
+VideoTrackingResult track_seeded(VideoReader& reader, const VideoTrackingOptions& options,
+                                 const std::function<void(int)>& progress) {
+  const MarkerDetector detector(options.detection);
+  VideoTrackingResult result;
+  result.width = reader.width();
+  result.height = reader.height();
+  const int markers = int(options.seeds_px.size());
+  const double gate =
+      options.linking.gate_px > 0 ? options.linking.gate_px : options.detection.marker_diameter_px;
+  std::vector<std::vector<std::optional<Detection>>> rows;
+  std::unique_ptr<Linker> linker;
+  long present = 0;
+  cv::Mat frame;
+  int index = 0;
+  for (; reader.read(frame); ++index) {
+    if (progress) progress(index);
+    for (const auto& seed : options.seeds_px) {
+      if (seed.x() < -0.5 || seed.y() < -0.5 || seed.x() > frame.cols - 0.5 ||
+          seed.y() > frame.rows - 0.5) {
+        throw core::InputError(reader.source().string(), "seed",
+                               fmt::format("({}, {})", seed.x(), seed.y()),
+                               fmt::format("inside the {}x{} frame", frame.cols, frame.rows));
+      }
+    }
+    const PreparedFrame prepared = detector.prepare(frame);
+    std::vector<Detection> candidates;
+    std::vector<std::optional<Detection>> row(static_cast<std::size_t>(markers));
+    if (!linker) {
+      std::vector<Eigen::Vector2d> start;
+      for (int i = 0; i < markers; ++i) {
+        const auto& seed = options.seeds_px[std::size_t(i)];
+        const auto near =
+            detector.search_near(prepared, seed.x(), seed.y(), gate, options.seed_min_snr, 1);
+        if (!near.empty()) row[std::size_t(i)] = near.front();
+        start.push_back(row[std::size_t(i)]
+                            ? Eigen::Vector2d(row[std::size_t(i)]->x_px, row[std::size_t(i)]->y_px)
+                            : seed);
+      }
+      linker = std::make_unique<Linker>(start, index, gate, options.linking);
+    } else {
+      for (int i = 0; i < markers; ++i) {
+        const Eigen::Vector2d p = linker->predict(i, index);
+        const double radius =
+            gate + options.linking.gate_growth_px * std::max(0, index - linker->last_frame(i) - 1);
+        // Only each track's strongest peak: offering weaker ones lets a track whose marker has
+        // merged with a neighbour's (two beads closer than ~1.5 diameters) drift onto unrelated
+        // structure; with one peak each, the pair shares it and one is missing until they part.
+        for (const auto& d :
+             detector.search_near(prepared, p.x(), p.y(), radius, options.seed_min_snr, 1)) {
+          bool duplicate = false;
+          for (const auto& c : candidates) {
+            duplicate = duplicate || std::hypot(c.x_px - d.x_px, c.y_px - d.y_px) < 0.5;
+          }
+          if (!duplicate) candidates.push_back(d);
+        }
+      }
+      const auto assigned = linker->link(index, candidates);
+      for (int i = 0; i < markers; ++i) {
+        const int j = assigned[std::size_t(i)];
+        if (j >= 0) row[std::size_t(i)] = candidates[std::size_t(j)];
+      }
+    }
+    rows.push_back(std::move(row));
+  }
+  result.tracks.resize(index, markers);
+  result.tracks.method = std::string(to_string(options.detection.method));
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    for (int i = 0; i < markers; ++i) {
+      const auto& d = rows[k][std::size_t(i)];
+      if (!d) continue;
+      result.tracks.x_px(int(k), i) = d->x_px;
+      result.tracks.y_px(int(k), i) = d->y_px;
+      result.tracks.quality(int(k), i) = d->quality;
+      ++present;
+    }
+  }
+  result.detected_fraction = double(present) / std::max(1.0, double(index) * markers);
+  result.identity_breaks = linker ? linker->identity_breaks() : 0;
+  result.gaps_closed = linker ? linker->gaps_closed() : 0;
+  result.snout_known = false;  // the seeds' order is kept
+  return result;
+}
+
+}  // namespace
+
 VideoTrackingResult track_video(VideoReader& reader, const VideoTrackingOptions& options,
                                 const std::function<void(int)>& progress) {
   validate(options);
+  if (!options.seeds_px.empty()) return track_seeded(reader, options, progress);
   const MarkerDetector detector(options.detection);
   VideoTrackingResult result;
   result.width = reader.width();
@@ -105,7 +229,8 @@ VideoTrackingResult track_video(VideoReader& reader, const VideoTrackingOptions&
     if (searched < options.search_frames) continue;
     // markers = 0: the median count over the searched frames.
     std::vector<int> counts;
-    for (const auto& p : pending) counts.push_back(int(p.size()));
+    for (const auto& p : pending)
+      counts.push_back(strong_count(p, options.detection.threshold_snr));
     std::nth_element(counts.begin(), counts.begin() + std::ptrdiff_t(counts.size() / 2),
                      counts.end());
     markers = counts[counts.size() / 2];
@@ -127,7 +252,8 @@ VideoTrackingResult track_video(VideoReader& reader, const VideoTrackingOptions&
   if (start < 0 && markers == 0 && !pending.empty()) {
     // Fewer frames than search_frames: decide on the frames there are.
     std::vector<int> counts;
-    for (const auto& p : pending) counts.push_back(int(p.size()));
+    for (const auto& p : pending)
+      counts.push_back(strong_count(p, options.detection.threshold_snr));
     std::sort(counts.begin(), counts.end());
     markers = counts[counts.size() / 2];
     if (markers > 0) {

@@ -4,11 +4,22 @@
 // (body_ordering.hpp).
 //
 // Start: the first of the first search_frames frames that shows the requested number of markers
-// (or, with markers = 0, the median count over those frames) starts one track per marker, its
+// (or, with markers = 0, the median over those frames of the count of strong detections: within
+// 0.6 of the strongest ones, since markers share a size and material) starts one track per marker,
+// its
 // strongest detections, in chain order. Frames before it are missing. At the end, the columns are
 // flipped if the motion shows the snout at the other end.
+//
+// Seeded (seeds_px given, e.g. a digitizer's first-frame points): one track per seed from frame 0,
+// in the seeds' order (kept: no chain or snout ordering). In every frame each track searches the
+// band-pass near its prediction (MarkerDetector::search_near, radius = the gate) and the joint
+// assignment settles conflicts; no full-frame candidate list is needed, so unrelated dark
+// structures (bone, teeth) never compete.
 #include <functional>
 #include <string>
+#include <vector>
+
+#include <Eigen/Core>
 
 #include "tracking/linking.hpp"
 #include "tracking/marker_detection.hpp"
@@ -20,6 +31,9 @@ namespace scincus::tracking {
 struct VideoTrackingOptions {
   int markers = 0;         // 0: as many as the first frames show
   int search_frames = 10;  // frames searched for the initial markers
+  // First-frame positions, px (empty: find the markers). Not a setting: stored with the tracks.
+  std::vector<Eigen::Vector2d> seeds_px;
+  double seed_min_snr = 3.0;  // seeded search: weakest band-pass peak accepted, noise SDs
   DetectionOptions detection;
   LinkingOptions linking;
 
@@ -27,6 +41,7 @@ struct VideoTrackingOptions {
   void visit(V& v) {
     v("markers", markers, "markers to track (0 = as many as the first frames show)");
     v("search_frames", search_frames, "frames searched for the initial markers");
+    v("seed_min_snr", seed_min_snr, "seeded tracking: weakest peak accepted, noise SDs");
     detection.visit(v);
     linking.visit(v);
   }
@@ -42,7 +57,7 @@ struct VideoTrackingResult {
   int identity_breaks = 0;          // re-acquisitions after a gap longer than max_gap_frames
   int gaps_closed = 0;              // shorter gaps bridged
   double unlinked_per_frame = 0.0;  // detections no track claimed, mean per frame
-  bool snout_known = false;         // false: the motion was too small to tell the snout end
+  bool snout_known = false;  // false: the motion was too small to tell the snout end, or seeded
 };
 
 // Reads every frame of `reader`. progress (optional) is called with the frame index.

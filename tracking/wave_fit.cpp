@@ -6,10 +6,12 @@
 #include <chrono>
 #include <cmath>
 #include <complex>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <numeric>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <ceres/ceres.h>
@@ -73,16 +75,47 @@ MeanMotion pooled_velocity(const std::vector<std::vector<double>>& times,
                            int harmonics) {
   const int h_count = f_hz > 0.0 ? std::min(harmonics, 8) : 0;
   const int nb = 1 + 2 * h_count;  // basis columns
-  const int nc = nb + 3;           // plus t, x, y
   double tt = 0.0, tx = 0.0, ty = 0.0, xx = 0.0, yy = 0.0;
   int n_total = 0, nuisance_total = 0;
-  constexpr int kMaxColumns = 1 + 2 * 8 + 3;
-  double row[kMaxColumns];
-  double lower[kMaxColumns * kMaxColumns];
+  // The basis (1, cos h ωt, sin h ωt) depends on the times only, and markers usually share
+  // them: its Gram block and its products with t are computed once per distinct time vector, and
+  // per marker only the products with its x and y.
+  const std::vector<double>* shared_times = nullptr;
+  std::vector<double> basis;  // n × nb
+  Eigen::MatrixXd shared_bb(nb, nb);
+  Eigen::VectorXd shared_bt(nb);
+  double shared_tt = 0.0;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt(nb);  // of shared_bb, factored once per time vector
   for (std::size_t m = 0; m < times.size(); ++m) {
     const auto& t = times[m];
     const int n = int(t.size());
     if (n < nb + 2) continue;
+    if (!shared_times || *shared_times != t) {
+      shared_times = &t;
+      basis.assign(std::size_t(n) * std::size_t(nb), 0.0);
+      shared_bb.setZero();
+      shared_bt.setZero();
+      shared_tt = 0.0;
+      for (int i = 0; i < n; ++i) {
+        double* row = basis.data() + std::size_t(i) * std::size_t(nb);
+        row[0] = 1.0;
+        const double w = core::kTwoPi * f_hz * t[std::size_t(i)];
+        const double c1 = std::cos(w), s1 = std::sin(w);
+        double ch = 1.0, sh = 0.0;
+        for (int h = 1; h <= h_count; ++h) {  // angle addition: cos, sin of h w
+          const double cn = ch * c1 - sh * s1;
+          sh = sh * c1 + ch * s1;
+          ch = cn;
+          row[2 * h - 1] = ch;
+          row[2 * h] = sh;
+        }
+        const Eigen::Map<const Eigen::VectorXd> r(row, nb);
+        shared_bb.noalias() += r * r.transpose();
+        shared_bt += r * t[std::size_t(i)];
+        shared_tt += t[std::size_t(i)] * t[std::size_t(i)];
+      }
+      ldlt.compute(shared_bb);
+    }
     double x_mean = 0.0, y_mean = 0.0;
     for (int i = 0; i < n; ++i) {
       x_mean += x_values[m][std::size_t(i)];
@@ -90,35 +123,25 @@ MeanMotion pooled_velocity(const std::vector<std::vector<double>>& times,
     }
     x_mean /= n;
     y_mean /= n;
-    std::fill(lower, lower + nc * nc, 0.0);
+    Eigen::VectorXd bx = Eigen::VectorXd::Zero(nb), by = Eigen::VectorXd::Zero(nb);
+    double q_tx = 0.0, q_ty = 0.0, q_xx = 0.0, q_yy = 0.0;
     for (int i = 0; i < n; ++i) {
-      row[0] = 1.0;
-      const double w = core::kTwoPi * f_hz * t[std::size_t(i)];
-      const double c1 = std::cos(w), s1 = std::sin(w);
-      double ch = 1.0, sh = 0.0;
-      for (int h = 1; h <= h_count; ++h) {  // angle addition: cos, sin of h w
-        const double cn = ch * c1 - sh * s1;
-        sh = sh * c1 + ch * s1;
-        ch = cn;
-        row[2 * h - 1] = ch;
-        row[2 * h] = sh;
-      }
-      row[nb] = t[std::size_t(i)];
-      row[nb + 1] = x_values[m][std::size_t(i)] - x_mean;
-      row[nb + 2] = y_values[m][std::size_t(i)] - y_mean;
-      for (int a = 0; a < nc; ++a) {
-        const double ra = row[a];
-        double* out = lower + a * nc;
-        for (int b = 0; b <= a; ++b) out[b] += ra * row[b];
-      }
+      const double x = x_values[m][std::size_t(i)] - x_mean;
+      const double y = y_values[m][std::size_t(i)] - y_mean;
+      const double ti = t[std::size_t(i)];
+      const Eigen::Map<const Eigen::VectorXd> r(basis.data() + std::size_t(i) * std::size_t(nb),
+                                                nb);
+      bx += r * x;
+      by += r * y;
+      q_tx += ti * x, q_ty += ti * y, q_xx += x * x, q_yy += y * y;
     }
-    Eigen::MatrixXd full(nc, nc);
-    for (int a = 0; a < nc; ++a)
-      for (int b = 0; b <= a; ++b) full(a, b) = full(b, a) = lower[a * nc + b];
-    const Eigen::MatrixXd bb = full.topLeftCorner(nb, nb);
-    const Eigen::MatrixXd bq = full.topRightCorner(nb, 3);
-    const Eigen::LDLT<Eigen::MatrixXd> ldlt(bb);
-    const Eigen::Matrix3d schur = full.bottomRightCorner(3, 3) - bq.transpose() * ldlt.solve(bq);
+    Eigen::MatrixXd bq(nb, 3);
+    bq.col(0) = shared_bt;
+    bq.col(1) = bx;
+    bq.col(2) = by;
+    Eigen::Matrix3d qq;
+    qq << shared_tt, q_tx, q_ty, q_tx, q_xx, 0.0, q_ty, 0.0, q_yy;  // x·y unused below
+    const Eigen::Matrix3d schur = qq - bq.transpose() * ldlt.solve(bq);
     tt += schur(0, 0);
     tx += schur(0, 1);
     ty += schur(0, 2);
@@ -163,23 +186,28 @@ double spectral_peak_hz(const std::vector<std::vector<double>>& series, int fram
       input[std::size_t(m) * std::size_t(n_fft) + std::size_t(i)] = hann * series[m][i];
     }
   }
-  fftw_plan plan;
   {
-    std::lock_guard<std::mutex> lock(fftw_planner_mutex());
-    plan = fftw_plan_many_dft_r2c(1, &n_fft, howmany, input, nullptr, 1, n_fft, output, nullptr, 1,
-                                  bins, FFTW_ESTIMATE);
+    // Plans are kept per (length, count) and executed on these arrays (fftw_alloc_* aligns them
+    // as the plan's were): planning costs more than the transform itself at these sizes.
+    static std::map<std::pair<int, int>, fftw_plan> plans;
+    fftw_plan plan = nullptr;
+    {
+      std::lock_guard<std::mutex> lock(fftw_planner_mutex());
+      auto& cached = plans[{n_fft, howmany}];
+      if (!cached) {
+        cached = fftw_plan_many_dft_r2c(1, &n_fft, howmany, input, nullptr, 1, n_fft, output,
+                                        nullptr, 1, bins, FFTW_ESTIMATE);
+      }
+      plan = cached;
+    }
+    fftw_execute_dft_r2c(plan, input, output);
   }
-  fftw_execute(plan);
   std::vector<double> power(std::size_t(bins), 0.0);
   for (int m = 0; m < howmany; ++m) {
     for (int k = 0; k < bins; ++k) {
       const fftw_complex& z = output[std::size_t(m) * std::size_t(bins) + std::size_t(k)];
       power[std::size_t(k)] += z[0] * z[0] + z[1] * z[1];
     }
-  }
-  {
-    std::lock_guard<std::mutex> lock(fftw_planner_mutex());
-    fftw_destroy_plan(plan);
   }
   fftw_free(input);
   fftw_free(output);
@@ -216,6 +244,7 @@ std::vector<Observation> co_moving(const core::MarkerTracks& tracks, const Prepa
                                    double heading, double vx_lab, double vy_lab,
                                    Eigen::Vector2d origin) {
   std::vector<Observation> observations;
+  observations.reserve(w.frames.size() * w.markers.size());
   const double c = std::cos(heading), s = std::sin(heading);
   for (int i = 0; i < int(w.frames.size()); ++i) {
     const int f = w.frames[std::size_t(i)];
@@ -234,6 +263,26 @@ std::vector<Observation> co_moving(const core::MarkerTracks& tracks, const Prepa
 [[noreturn]] void refuse(const std::string& source, const std::string& field,
                          const std::string& value, const std::string& why) {
   throw core::SolveError(source, field, value, why);
+}
+
+// JᵀJ of the wave parameters {A, λ, f, φ} at `parameters`, summed over the frames' cost
+// functions (each with the one parameter block; offsets, when fitted, are eliminated inside).
+Eigen::Matrix4d wave_information(const std::vector<const ceres::CostFunction*>& frames,
+                                 const double* parameters) {
+  Eigen::Matrix4d information = Eigen::Matrix4d::Zero();
+  std::vector<double> residuals, jacobian;
+  for (const auto* cost : frames) {
+    const auto n = std::size_t(cost->num_residuals());
+    residuals.resize(n);
+    jacobian.resize(4 * n);
+    const double* blocks[1] = {parameters};
+    double* jacobians[1] = {jacobian.data()};
+    cost->Evaluate(blocks, residuals.data(), jacobians);
+    const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>> J(
+        jacobian.data(), Eigen::Index(n), 4);
+    information.noalias() += J.transpose() * J;
+  }
+  return information;
 }
 
 }  // namespace
@@ -444,10 +493,16 @@ WaveFit fit_wave(const core::MarkerTracks& tracks, const WaveFitOptions& options
   std::vector<double> mean_X;
   const auto series = lateral_series(observations, &mean_X);
   std::vector<std::complex<double>> phasor(n_markers, 0.0);
-  for (const auto& o : observations) {
-    const double w_t = core::kTwoPi * f0 * o.t;
-    phasor[std::size_t(o.marker)] +=
-        series[std::size_t(o.marker)][std::size_t(o.frame)] * std::polar(1.0, -w_t);
+  {
+    // e^{−iωt} depends on the frame only: once per frame, not once per observation.
+    std::vector<std::complex<double>> rotation(n_frames);
+    for (std::size_t i = 0; i < n_frames; ++i) {
+      rotation[i] = std::polar(1.0, -core::kTwoPi * f0 * (w.times_s[i] - w.t_mid));
+    }
+    for (const auto& o : observations) {
+      phasor[std::size_t(o.marker)] +=
+          series[std::size_t(o.marker)][std::size_t(o.frame)] * rotation[std::size_t(o.frame)];
+    }
   }
   std::vector<int> order(n_markers);
   std::iota(order.begin(), order.end(), 0);
@@ -586,6 +641,11 @@ WaveFit fit_wave(const core::MarkerTracks& tracks, const WaveFitOptions& options
   ceres::LossFunctionWrapper loss(make_loss(options.loss_scale_sigma * sigma),
                                   ceres::TAKE_OWNERSHIP);
   const ceres::LossFunction* loss_used = options.loss == RobustLoss::none ? nullptr : &loss;
+  // The frames' cost functions (owned by the problem), for the covariance; with per-frame
+  // offsets, each frame's offset is eliminated inside its cost (variable projection), so Ceres
+  // solves for the 4 wave parameters only.
+  std::vector<const ceres::CostFunction*> frame_costs;
+  std::vector<std::pair<const ProjectedFrameWaveResidual*, int>> projected;
   {
     // One residual block per frame (observations are in frame order).
     std::size_t i = 0;
@@ -597,15 +657,22 @@ WaveFit fit_wave(const core::MarkerTracks& tracks, const WaveFitOptions& options
         X.push_back(observations[i].X);
         Y.push_back(observations[i].Y);
       }
-      auto* cost =
-          new FrameWaveResidual(t, std::move(X), std::move(Y), options.per_frame_offset, loss_used);
+      ceres::CostFunction* cost = nullptr;
       if (options.per_frame_offset) {
-        problem.AddResidualBlock(cost, nullptr, parameters, &offsets[std::size_t(frame)]);
+        auto* frame_cost = new ProjectedFrameWaveResidual(t, std::move(X), std::move(Y), loss_used);
+        projected.emplace_back(frame_cost, frame);
+        cost = frame_cost;
       } else {
-        problem.AddResidualBlock(cost, nullptr, parameters);
+        cost = new FrameWaveResidual(t, std::move(X), std::move(Y), false, loss_used);
       }
+      frame_costs.push_back(cost);
+      problem.AddResidualBlock(cost, nullptr, parameters);
     }
   }
+  auto update_offsets = [&] {
+    for (const auto& [cost, frame] : projected)
+      offsets[std::size_t(frame)] = cost->offset(parameters);
+  };
   ceres::Solver::Options solver;
   solver.logging_type = ceres::SILENT;
   solver.minimizer_progress_to_stdout = false;
@@ -614,29 +681,28 @@ WaveFit fit_wave(const core::MarkerTracks& tracks, const WaveFitOptions& options
   solver.function_tolerance = options.function_tolerance;
   solver.parameter_tolerance = options.parameter_tolerance;
   solver.gradient_tolerance = 1e-14;
-  if (options.per_frame_offset) {
-    solver.linear_solver_type = ceres::DENSE_SCHUR;
-    auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
-    for (auto& c : offsets) {
-      if (problem.HasParameterBlock(&c)) ordering->AddElementToGroup(&c, 0);
-    }
-    ordering->AddElementToGroup(parameters, 1);
-    solver.linear_solver_ordering = ordering;
-  } else {
-    solver.linear_solver_type = ceres::DENSE_QR;
-  }
+  // The reduced problem has 4 parameters: the 4 × 4 normal equations are far cheaper than a
+  // Householder QR of the 5000 × 4 Jacobian, and well conditioned with φ referred to the body's
+  // middle (see the centring above).
+  solver.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
   ceres::Solver::Summary summary;
   ceres::Solve(solver, &problem, &summary);
+  update_offsets();
   int iterations = int(summary.iterations.size());
   bool usable = summary.IsSolutionUsable();
+  // The residuals at the solution, kept for R² below (the sign canonicalization leaves them
+  // unchanged), so the 5000 sines are not evaluated twice.
+  auto r = residuals_now();
   if (usable && options.loss != RobustLoss::none) {
     // The noise estimate at the initial guess includes the guess's misfit; re-estimate it at the
     // solution and polish once when it changed much, so the loss scale tracks the real noise.
-    const double sigma_fit = mad_sigma(residuals_now());
+    const double sigma_fit = mad_sigma(r);
     if (sigma_fit > 0.0 && (sigma_fit < 0.5 * sigma || sigma_fit > 2.0 * sigma)) {
       sigma = sigma_fit;
       loss.Reset(make_loss(options.loss_scale_sigma * sigma), ceres::TAKE_OWNERSHIP);
       ceres::Solve(solver, &problem, &summary);
+      update_offsets();
+      r = residuals_now();
       iterations += int(summary.iterations.size());
       usable = summary.IsSolutionUsable();
     }
@@ -664,7 +730,6 @@ WaveFit fit_wave(const core::MarkerTracks& tracks, const WaveFitOptions& options
   fit.times_s = w.times_s;
 
   // ---- R², overall and per frame (per-frame mean as the baseline) ----
-  const auto r = residuals_now();
   std::vector<double> frame_sum(n_frames, 0.0), frame_ss_res(n_frames, 0.0),
       frame_ss_tot(n_frames, 0.0);
   std::vector<int> frame_n(n_frames, 0);
@@ -734,17 +799,17 @@ WaveFit fit_wave(const core::MarkerTracks& tracks, const WaveFitOptions& options
   } else if (dof <= 0) {
     se_note = "no standard errors: no residual degrees of freedom";
   } else {
-    ceres::Covariance::Options covariance_options;
-    covariance_options.num_threads = 1;
-    covariance_options.algorithm_type = ceres::SPARSE_QR;
-    ceres::Covariance estimator(covariance_options);
-    std::vector<std::pair<const double*, const double*>> blocks = {{parameters, parameters}};
-    if (estimator.Compute(blocks, &problem)) {
-      double values[16];
-      estimator.GetCovarianceBlock(parameters, parameters, values);
-      // Ceres returns (JᵀJ)⁻¹ for unit-variance residuals; scale by the residual variance.
+    // (JᵀJ)⁻¹ of the wave parameters. With per-frame offsets the Jacobian is the projected one
+    // (wave_residual.hpp), whose JᵀJ is the Schur complement of the joint JᵀJ: the wave block of
+    // the joint covariance, without forming the 5000 × 504 Jacobian ceres::Covariance would.
+    const Eigen::Matrix4d information = wave_information(frame_costs, parameters);
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eigen(information);
+    const double largest = eigen.eigenvalues().maxCoeff();
+    if (eigen.info() == Eigen::Success && largest > 0.0 &&
+        eigen.eigenvalues().minCoeff() > 1e-12 * largest) {
+      // Residual variance: 2 × Ceres's cost (½ Σ r̃²) over the degrees of freedom.
       const double variance = 2.0 * summary.final_cost / dof;
-      covariance = Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(values) * variance;
+      covariance = information.inverse() * variance;
       fit.standard_errors_ok = covariance.allFinite() && (covariance.diagonal().array() >= 0).all();
       if (!fit.standard_errors_ok) se_note = "no standard errors: the covariance is not finite";
     } else {

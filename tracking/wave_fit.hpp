@@ -9,10 +9,12 @@
 //      the lateral motion's phase at f along the body, initial A from its RMS.
 //   4. One Ceres fit over all markers and frames, with a robust loss, of
 //          Y = A sin(2π (X/λ + f t) + φ) + c_t
-//      (c_t an optional per-frame lateral offset: recoil of the body as a whole). The wave speed is
-//      v_w = λ f and η = v_x / v_w.
-//   5. Standard errors from ceres::Covariance, scaled by the residual variance; R² overall and per
-//      frame.
+//      (c_t an optional per-frame lateral offset: recoil of the body as a whole, eliminated inside
+//      each frame's cost by variable projection, so Ceres solves for A, λ, f, φ only). The wave
+//      speed is v_w = λ f and η = v_x / v_w.
+//   5. Standard errors from (JᵀJ)⁻¹ of the (projected) Jacobian — the marginal covariance of the
+//      wave parameters, c_t eliminated by the Schur complement — scaled by the residual variance;
+//      R² overall and per frame.
 //
 // Refusals (core::SolveError, naming the quantity): fewer than min_cycles cycles of data (f is not
 // determined), less than min_wavelength_fraction of a wavelength spanned by the markers (λ is not
@@ -55,7 +57,7 @@ struct WaveFitOptions {
   // Initial guesses that override the FFT / phase-slope estimates (NaN: estimate from the data).
   double initial_f_hz = std::numeric_limits<double>::quiet_NaN();
   double initial_lambda_m = std::numeric_limits<double>::quiet_NaN();
-  bool standard_errors = true;  // run ceres::Covariance
+  bool standard_errors = true;  // compute the covariance of A, λ, f, φ
 
   template <class V>
   void visit(V& v) {
@@ -75,7 +77,8 @@ struct WaveFitOptions {
     v("min_markers", min_markers, "fewest markers with data");
     v("initial_f_hz", initial_f_hz, "initial f (NaN: from the FFT)");
     v("initial_lambda_m", initial_lambda_m, "initial wavelength (NaN: from the phase slope)");
-    v("standard_errors", standard_errors, "compute standard errors (ceres::Covariance)");
+    v("standard_errors", standard_errors,
+      "compute standard errors (covariance of the wave parameters)");
   }
   // Throws core::InputError naming the field, the value and the rule.
   void validate() const;

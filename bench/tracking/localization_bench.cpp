@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <random>
 #include <string>
@@ -33,6 +34,13 @@ namespace {
 
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// CPU time of this thread, s: the shared build machine's load inflates wall-clock times, not this.
+double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 
 XraySynthOptions flat_options(double cnr, int size = 192) {
@@ -104,12 +112,12 @@ Accuracy measure(double cnr, DetectionOptions options, int frames) {
     const PreparedFrame prepared = detector.prepare(frame);
     const auto detections = detector.detect(prepared);
     // Localization cost alone: from the rounded true centre, as the detector starts from a peak.
-    const auto start = Clock::now();
+    const double start = cpu_seconds();
     for (const auto& t : scene.markers_px) {
       volatile double sink = detector.localize(prepared, std::round(t.x()), std::round(t.y())).x_px;
       (void)sink;
     }
-    seconds += seconds_since(start);
+    seconds += cpu_seconds() - start;
     localized += long(scene.markers_px.size());
     int hits = 0;
     for (const auto& t : scene.markers_px) {
@@ -144,7 +152,10 @@ void throughput(int frames) {
   std::vector<cv::Mat> images;
   for (int k = 0; k < o.frames; ++k)
     images.push_back(imager.render(plan.scenes[std::size_t(k)], k));
-  fmt::print("\n### Detection + localization throughput (512×512 8-bit, 10 markers, one core)\n\n");
+  fmt::print(
+      "\n### Detection + localization throughput (512×512 8-bit, 10 markers, one core, CPU "
+      "time)\n\nFull-frame search in every frame (no tracking shortcut); up to 56 candidates "
+      "localized per frame, as the tracker asks for.\n\n");
   fmt::print(
       "| method | frames/s | ms/frame | prepare ms | detect+localize ms "
       "|\n|---|---|---|---|---|\n");
@@ -156,18 +167,18 @@ void throughput(int frames) {
     std::size_t found = 0;
     for (int k = 0; k < frames; ++k) {
       const cv::Mat& image = images[std::size_t(k % o.frames)];
-      auto t0 = Clock::now();
+      const double t0 = cpu_seconds();
       const PreparedFrame prepared = detector.prepare(image);
-      auto t1 = Clock::now();
+      const double t1 = cpu_seconds();
       found += detector.detect(prepared, 56).size();
-      auto t2 = Clock::now();
-      prepare_s += std::chrono::duration<double>(t1 - t0).count();
-      detect_s += std::chrono::duration<double>(t2 - t1).count();
+      const double t2 = cpu_seconds();
+      prepare_s += t1 - t0;
+      detect_s += t2 - t1;
     }
     const double per = (prepare_s + detect_s) / frames;
     fmt::print("| {} | {:.0f} | {:.3f} | {:.3f} | {:.3f} |\n", to_string(method), 1.0 / per,
                1e3 * per, 1e3 * prepare_s / frames, 1e3 * detect_s / frames);
-    (void)found;
+    fmt::print("(candidates localized per frame: {:.1f})\n", double(found) / frames);
   }
 }
 
@@ -184,7 +195,8 @@ void reference_trial() {
       "\n### Reference trial (500 frames, 512×512, 10 markers, CNR 5): identity and accuracy\n\n");
   fmt::print("render (no encoding): {:.2f} s\n\n", render_s);
   fmt::print(
-      "| method | detected | identity swaps (frames) | breaks | RMS px | track s "
+      "| method | detected | identity swaps (frames) | breaks | RMS px | track CPU s (incl. "
+      "decoding) "
       "|\n|---|---|---|---|---|---|\n");
   for (LocalizationMethod method : {LocalizationMethod::centroid, LocalizationMethod::gaussian}) {
     // Feed the in-memory frames through a folder-free path: write nothing, reuse track_video via
@@ -201,9 +213,9 @@ void reference_trial() {
       for (const auto& image : images) writer.write(image);
     }
     VideoReader reader(path);
-    auto t0 = Clock::now();
+    const double t0 = cpu_seconds();
     const VideoTrackingResult result = track_video(reader, options);
-    const double track_s = seconds_since(t0);
+    const double track_s = cpu_seconds() - t0;
     int swaps = 0;
     double sum2 = 0;
     long count = 0;

@@ -24,7 +24,7 @@ SyntheticWave issue_trial(unsigned seed) {
   return spec;
 }
 
-// Arg 0: standard errors off, 1: on (ceres::Covariance).
+// Arg 0: standard errors off, 1: on ((JᵀJ)⁻¹ of the projected Jacobian, tracking/wave_fit.cpp).
 void BM_WaveFit(benchmark::State& state) {
   const auto tracks = make_tracks(issue_trial(1));
   tracking::WaveFitOptions options;

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <random>
 
+#include <opencv2/imgproc.hpp>
+
 #include "core/error.hpp"
 #include "tracking/marker_detection.hpp"
 #include "tracking/xray_renderer.hpp"
@@ -143,9 +145,43 @@ TEST(MarkerDetection, FullSyntheticFrameFindsEveryMarker) {
     Match m;
     match(detections, plan.scenes[std::size_t(k)], m);
     EXPECT_EQ(m.count, o.markers);
-    EXPECT_LE(int(detections.size()) - o.markers, 20);  // tail candidates (see report)
+    // The body's tapering snout and tail tip pass the threshold too (6–8 noise SDs against the
+    // markers' ≥ 10); the automatic count and linking discard them (seeded_tracking_test.cpp).
+    EXPECT_LE(int(detections.size()) - o.markers, 25);
     EXPECT_LT(m.rms(), 0.7);
   }
+}
+
+TEST(MarkerDetection, LazyTilesEqualAFullFrameFilter) {
+  // The band-pass is computed in tiles where localization reads it; whatever the order of the
+  // requests, it must equal one full-frame filter of the full contrast (minus the constant
+  // median). Reference: cv::sepFilter2D of the whole contrast image with the same kernel.
+  XraySynthOptions o;
+  o.frames = 2;
+  o.width = 200;
+  o.height = 150;  // not a multiple of the 16-px tile
+  const XraySynthesis plan = plan_xray(o);
+  const XrayImager imager(o);
+  const cv::Mat frame = imager.render(plan.scenes[0], 0);
+  DetectionOptions options;
+  const MarkerDetector detector(options);
+  const PreparedFrame lazy = detector.prepare(frame);
+  // Scattered small requests first (tile edges, image corners), then everything.
+  for (const cv::Rect r : {cv::Rect(0, 0, 3, 3), cv::Rect(190, 140, 10, 10),
+                           cv::Rect(95, 70, 20, 9), cv::Rect(31, 15, 2, 2)}) {
+    lazy.bandpass(r);
+  }
+  const cv::Rect all(0, 0, frame.cols, frame.rows);
+  const cv::Mat bandpass = lazy.bandpass(all).clone();
+  const cv::Mat contrast = lazy.contrast(all).clone();
+  const double sigma = options.effective_bandpass_sigma();
+  const cv::Mat kernel = cv::getGaussianKernel(2 * int(std::ceil(3 * sigma)) + 1, sigma, CV_32F);
+  cv::Mat reference;
+  cv::sepFilter2D(contrast, reference, CV_32F, kernel, kernel);
+  const cv::Mat difference = bandpass - reference;
+  double low = 0, high = 0;
+  cv::minMaxLoc(difference, &low, &high);
+  EXPECT_LT(high - low, 1e-6);  // a constant (the median), to float rounding
 }
 
 TEST(MarkerDetection, OptionsAreValidated) {

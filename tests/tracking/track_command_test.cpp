@@ -149,6 +149,43 @@ TEST_F(TrackCommand, AddsTrackingToTheSyntheticTrialKeepingTruth) {
   EXPECT_EQ(core::read_tracks(file).markers(), 6);
 }
 
+TEST_F(TrackCommand, SeedCsvStartsTheTracksInItsOrder) {
+  // Seeds: frame 0 of a TRACKS.csv, here the truth's frame 0 in reverse body order; the tracks
+  // must keep that order (marker j on truth marker 5 − j) in every frame.
+  TempDir out;
+  PixelTracks seeds;
+  seeds.resize(1, 6);
+  for (int j = 0; j < 6; ++j) {
+    seeds.x_px(0, j) = truth_["markers_px"][0][5 - j][0].get<double>();
+    seeds.y_px(0, j) = truth_["markers_px"][0][5 - j][1].get<double>();
+  }
+  write_tracks_csv(out / "seeds.csv", seeds);
+  const auto csv = out / "TRACKS.csv";
+  const auto result = run_scincus("track " + quoted(dir_->path() / "xray.avi") +
+                                  " --fps 250 --px-per-mm " + px_per_mm() + " --seed-csv " +
+                                  quoted(out / "seeds.csv") + " --csv " + quoted(csv) + " --json");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_EQ(nlohmann::json::parse(result.out)["markers"], 6);
+  const PixelTracks tracks = read_tracks_csv(csv);
+  ASSERT_EQ(tracks.frames(), 80);
+  for (int k : {0, 40, 79}) {
+    for (int j = 0; j < 6; ++j) {
+      const double dx = tracks.x_px(k, j) - truth_["markers_px"][k][5 - j][0].get<double>();
+      const double dy = tracks.y_px(k, j) - truth_["markers_px"][k][5 - j][1].get<double>();
+      EXPECT_LT(std::hypot(dx, dy), 2.0) << "frame " << k << " marker " << j;
+    }
+  }
+  // A seed file missing a marker's frame-0 position is refused without output.
+  seeds.x_px(0, 2) = std::nan("");
+  write_tracks_csv(out / "bad_seeds.csv", seeds);
+  const auto bad = run_scincus("track " + quoted(dir_->path() / "xray.avi") +
+                               " --fps 250 --px-per-mm 3 --seed-csv " +
+                               quoted(out / "bad_seeds.csv") + " --csv " + quoted(out / "x.csv"));
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.err.find("marker 2"), std::string::npos) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(out / "x.csv"));
+}
+
 TEST(TrackCommandErrors, EmptyOrUnreadableVideoFailsWithoutOutput) {
   TempDir dir;
   std::ofstream(dir / "empty.avi").close();

@@ -300,5 +300,68 @@ TEST(WaveResidual, JacobianMatchesFiniteDifferences) {
   }
 }
 
+// The projected cost (per-frame offset eliminated): its Jacobian is the total derivative, so it
+// must match central differences of its own residuals (which re-solve the offset), with and
+// without robust losses and with one outlying marker; and its offset must minimize the frame's
+// robust cost (checked against a dense scan of c).
+TEST(WaveResidual, ProjectedJacobianMatchesFiniteDifferences) {
+  const ceres::HuberLoss huber(0.002);
+  const ceres::CauchyLoss cauchy(0.002);
+  // A Huber scale far above every residual: all inlying, so the offset takes the fast path (the
+  // frame's mean) and must equal the no-loss offset exactly as well as pass the checks below.
+  const ceres::HuberLoss huber_wide(1.0);
+  const std::vector<double> X = {-0.03, -0.01, 0.0, 0.021, 0.05};
+  const std::vector<double> Y = {0.004, -0.012, 0.02, 0.0, 0.009};  // the third outlying
+  {
+    double globals[4] = {0.012, 0.08, 2.1, 0.4};
+    const ProjectedFrameWaveResidual plain(0.37, X, Y, nullptr), wide(0.37, X, Y, &huber_wide);
+    EXPECT_DOUBLE_EQ(wide.offset(globals), plain.offset(globals));
+  }
+  for (const ceres::LossFunction* loss : {static_cast<const ceres::LossFunction*>(nullptr),
+                                          static_cast<const ceres::LossFunction*>(&huber),
+                                          static_cast<const ceres::LossFunction*>(&cauchy),
+                                          static_cast<const ceres::LossFunction*>(&huber_wide)}) {
+    const ProjectedFrameWaveResidual cost(0.37, X, Y, loss);
+    double globals[4] = {0.012, 0.08, 2.1, 0.4};
+    const double* parameters[1] = {globals};
+    double residuals[5], plus[5], minus[5], jacobian[20];
+    double* jacobians[1] = {jacobian};
+    ASSERT_TRUE(cost.Evaluate(parameters, residuals, jacobians));
+    for (int k = 0; k < 4; ++k) {
+      const double saved = globals[k];
+      const double step = 1e-7 * std::max(1e-3, std::abs(saved));
+      globals[k] = saved + step;
+      cost.Evaluate(parameters, plus, nullptr);
+      globals[k] = saved - step;
+      cost.Evaluate(parameters, minus, nullptr);
+      globals[k] = saved;
+      for (int i = 0; i < 5; ++i) {
+        const double numeric = (plus[i] - minus[i]) / (2 * step);
+        EXPECT_NEAR(jacobian[4 * i + k], numeric, 1e-5 * (1.0 + std::abs(numeric)))
+            << "parameter " << k << " residual " << i;
+      }
+    }
+    // The offset minimizes ½ Σ ρ(r²) over a scan of c around it.
+    auto frame_cost = [&](double c) {
+      double sum = 0.0;
+      for (std::size_t i = 0; i < X.size(); ++i) {
+        const double r =
+            globals[0] *
+                std::sin(core::kTwoPi * (X[i] / globals[1] + globals[2] * 0.37) + globals[3]) +
+            c - Y[i];
+        double rho[3] = {r * r, 1.0, 0.0};
+        if (loss) loss->Evaluate(r * r, rho);
+        sum += rho[0];
+      }
+      return sum;
+    };
+    const double best = cost.offset(globals);
+    for (int s = -50; s <= 50; ++s) {
+      if (s == 0) continue;
+      EXPECT_GE(frame_cost(best + 1e-4 * s), frame_cost(best) - 1e-15) << "offset step " << s;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace scincus::tracking
