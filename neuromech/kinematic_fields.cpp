@@ -8,10 +8,10 @@ namespace scincus::neuromech {
 core::Field lateral_displacement_field(const core::MarkerTracks& tracks, double heading_rad,
                                        double first_marker_s_m) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  core::Field field;
-  field.name = "lateral_displacement";
-  field.units = "m";
-  field.sign_convention = "Y > 0: to the animal's left of its mean line";
+  // Built in one aggregate initialization: GCC 12 warns falsely (-Wrestrict) on assigning a
+  // literal to the name of a default-constructed Field here.
+  core::Field field{
+      "lateral_displacement", "m", "Y > 0: to the animal's left of its mean line", {}, {}, {}};
   const int frames = tracks.frames(), markers = tracks.markers();
   field.values = core::RowMatrix::Constant(frames, markers, nan);
   const double c = std::cos(heading_rad), s = std::sin(heading_rad);

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cctype>
-#include <regex>
 #include <set>
 
 #include <fmt/format.h>
@@ -65,16 +64,31 @@ std::vector<fs::path> list_image_folder(const fs::path& folder) {
 }
 
 std::vector<fs::path> expand_image_pattern(const std::string& pattern) {
-  // One integer conversion %d, %5d or %05d; anything else is not a frame pattern.
-  static const std::regex kConversion("%(0?)([0-9]*)d");
-  std::smatch match;
-  if (!std::regex_search(pattern, match, kConversion)) {
+  // One integer conversion %d, %5d or %05d; anything else is not a frame pattern. (Parsed by
+  // hand: <regex> draws false -Wmaybe-uninitialized warnings from GCC 12 at -O1.)
+  std::size_t start = std::string::npos, end = 0;
+  bool zero_pad = false;
+  int width = 0;
+  for (std::size_t at = pattern.find('%'); at != std::string::npos;
+       at = pattern.find('%', at + 1)) {
+    std::size_t k = at + 1;
+    const bool zero = k < pattern.size() && pattern[k] == '0';
+    if (zero) ++k;
+    const std::size_t digits = k;
+    while (k < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[k]))) ++k;
+    if (k < pattern.size() && pattern[k] == 'd') {
+      start = at;
+      end = k + 1;
+      zero_pad = zero;
+      width = k > digits ? std::stoi(pattern.substr(digits, k - digits)) : 0;
+      break;
+    }
+  }
+  if (start == std::string::npos) {
     throw core::InputError(pattern, "pattern", pattern, "a printf pattern such as frames/%05d.png");
   }
-  const std::string prefix = match.prefix().str();
-  const std::string suffix = match.suffix().str();
-  const bool zero_pad = !match[1].str().empty();
-  const int width = match[2].str().empty() ? 0 : std::stoi(match[2].str());
+  const std::string prefix = pattern.substr(0, start);
+  const std::string suffix = pattern.substr(end);
   if (suffix.find('%') != std::string::npos || prefix.find('%') != std::string::npos) {
     throw core::InputError(pattern, "pattern", pattern, "exactly one %d conversion");
   }
