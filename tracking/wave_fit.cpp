@@ -168,6 +168,17 @@ std::mutex& fftw_planner_mutex() {
   return mutex;
 }
 
+// FFTW plans per (length, count), destroyed at exit (so a leak checker sees none).
+struct FftwPlanCache {
+  std::map<std::pair<int, int>, fftw_plan> plans;
+  FftwPlanCache() = default;
+  FftwPlanCache(const FftwPlanCache&) = delete;
+  FftwPlanCache& operator=(const FftwPlanCache&) = delete;
+  ~FftwPlanCache() {
+    for (auto& [size, plan] : plans) fftw_destroy_plan(plan);
+  }
+};
+
 // Peak of the summed power spectrum of the markers' lateral motion (Hann window, zero-padded),
 // refined by Gaussian (log-parabolic) interpolation. series: markers × frames, mean removed,
 // 0 where missing.
@@ -189,11 +200,11 @@ double spectral_peak_hz(const std::vector<std::vector<double>>& series, int fram
   {
     // Plans are kept per (length, count) and executed on these arrays (fftw_alloc_* aligns them
     // as the plan's were): planning costs more than the transform itself at these sizes.
-    static std::map<std::pair<int, int>, fftw_plan> plans;
+    static FftwPlanCache cache;
     fftw_plan plan = nullptr;
     {
       std::lock_guard<std::mutex> lock(fftw_planner_mutex());
-      auto& cached = plans[{n_fft, howmany}];
+      auto& cached = cache.plans[{n_fft, howmany}];
       if (!cached) {
         cached = fftw_plan_many_dft_r2c(1, &n_fft, howmany, input, nullptr, 1, n_fft, output,
                                         nullptr, 1, bins, FFTW_ESTIMATE);
