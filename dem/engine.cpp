@@ -776,6 +776,25 @@ double Engine::elastic_energy() const {
   return e;
 }
 
+namespace {
+
+// Visits every pair of the half neighbour list (CSR rows) with its squared centre distance; for
+// the diagnostics outside the step (the step's kernel has its own chunked loop).
+template <class Visit>
+void for_each_listed_pair(const Particles& p, const std::vector<int>& row_start,
+                          const std::vector<int>& pair_j, Visit&& visit) {
+  if (row_start.empty()) return;
+  for (int i = 0; i < int(p.size()); ++i) {
+    for (int k = row_start[i]; k < row_start[i + 1]; ++k) {
+      const int j = pair_j[k];
+      const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i], dz = p.z[j] - p.z[i];
+      visit(i, j, dx * dx + dy * dy + dz * dz);
+    }
+  }
+}
+
+}  // namespace
+
 double Engine::gravitational_energy() const {
   if (!scene_.gravity) return 0.0;
   const auto& g = scene_.gravity->acceleration_m_s2;
@@ -789,14 +808,10 @@ double Engine::gravitational_energy() const {
 double Engine::max_overlap_over_radius() const {
   double worst = 0.0;
   const int n = int(p_.size());
-  for (int i = 0; i < n && !row_start_.empty(); ++i) {
-    for (int k = row_start_[i]; k < row_start_[i + 1]; ++k) {
-      const int j = pair_j_[k];
-      const double dx = p_.x[j] - p_.x[i], dy = p_.y[j] - p_.y[i], dz = p_.z[j] - p_.z[i];
-      const double delta = p_.radius[i] + p_.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
-      if (delta > 0.0) worst = std::max(worst, delta / std::min(p_.radius[i], p_.radius[j]));
-    }
-  }
+  for_each_listed_pair(p_, row_start_, pair_j_, [&](int i, int j, double distance2) {
+    const double delta = p_.radius[i] + p_.radius[j] - std::sqrt(distance2);
+    if (delta > 0.0) worst = std::max(worst, delta / std::min(p_.radius[i], p_.radius[j]));
+  });
   for (const Wall& w : walls_) {
     for (int i = 0; i < n; ++i) {
       const double dist = dot(Vec3{p_.x[i], p_.y[i], p_.z[i]} - w.point, w.normal);
@@ -808,15 +823,10 @@ double Engine::max_overlap_over_radius() const {
 
 int Engine::contacts() const {
   int count = 0;
-  const int n = int(p_.size());
-  for (int i = 0; i < n && !row_start_.empty(); ++i) {
-    for (int k = row_start_[i]; k < row_start_[i + 1]; ++k) {
-      const int j = pair_j_[k];
-      const double dx = p_.x[j] - p_.x[i], dy = p_.y[j] - p_.y[i], dz = p_.z[j] - p_.z[i];
-      const double rs = p_.radius[i] + p_.radius[j];
-      count += dx * dx + dy * dy + dz * dz < rs * rs;
-    }
-  }
+  for_each_listed_pair(p_, row_start_, pair_j_, [&](int i, int j, double distance2) {
+    const double rs = p_.radius[i] + p_.radius[j];
+    count += distance2 < rs * rs;
+  });
   return count;
 }
 
