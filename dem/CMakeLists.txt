@@ -3,3 +3,7 @@ scincus_add_module(dem
           intruders.cpp bed.cpp
           recorders.cpp simulation.cpp lammps_export.cpp lammps_import.cpp
   DEPENDS scincus_core Eigen3::Eigen OpenMP::OpenMP_CXX)
+# The pair kernel's loops vectorize only with these (dem/contact.hpp, root and select): no errno
+# from sqrt, no FP traps (ternaries become blends), and no FP contraction, so that a contact
+# computed in a vector lane gives the same bits as one in the scalar remainder.
+target_compile_options(scincus_dem PRIVATE -fno-math-errno -fno-trapping-math -ffp-contract=off)

@@ -15,9 +15,6 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
 
 namespace scincus::dem {
 
@@ -39,15 +36,13 @@ inline double dot(Vec3 a, Vec3 b) {
 inline Vec3 cross(Vec3 a, Vec3 b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
-// Square root without the errno check of std::sqrt (the same correctly rounded result).
+// Square root and select written so that the pair kernel's loops vectorize: dem/ is compiled
+// with -fno-math-errno, so std::sqrt is the bare, correctly rounded instruction, and select works
+// on the bits, which the vectorizer turns into a blend and scalar code keeps free of a branch (the
+// choices are unpredictable in a dense bed; a plain ternary on doubles becomes a jump).
 inline double root(double v) {
-#if defined(__SSE2__)
-  return _mm_cvtsd_f64(_mm_sqrt_sd(_mm_setzero_pd(), _mm_set_sd(v)));
-#else
   return std::sqrt(v);
-#endif
 }
-// cond ? a : b on the bits, so that the compiler cannot turn it into a (mispredicted) branch.
 inline double select(bool cond, double a, double b) {
   const std::uint64_t mask = std::uint64_t(0) - std::uint64_t(cond);
   return std::bit_cast<double>((std::bit_cast<std::uint64_t>(a) & mask) |
@@ -104,15 +99,17 @@ inline Vec3 cundall_tangential(Vec3& xi, Vec3 n, Vec3 v_t, double dt, double f_n
                                double k_t) {
   xi = xi - dot(xi, n) * n;
   xi = xi + dt * v_t;
-  Vec3 force = (-k_t) * xi;
+  const Vec3 spring = (-k_t) * xi;
   const double limit = mu * f_n;
-  const double magnitude = norm(force);
-  if (magnitude > limit) {
-    if (magnitude > 0.0) {
-      force = (limit / magnitude) * force;
-      xi = (-1.0 / k_t) * force;
-    }
-  }
+  const double magnitude = norm(spring);
+  // Sliding (k_t |ξ| > μ F_n): the force is scaled onto the cap and ξ follows it. Selected, not
+  // branched (the pair kernel's loop vectorizes); the unselected side may be inf or NaN.
+  const bool slides = magnitude > limit;
+  const double scale =
+      select(slides, limit / std::max(magnitude, std::numeric_limits<double>::min()), 1.0);
+  const Vec3 force = scale * spring;
+  const Vec3 slid = (-1.0 / k_t) * force;
+  xi = {select(slides, slid.x, xi.x), select(slides, slid.y, xi.y), select(slides, slid.z, xi.z)};
   return force;
 }
 

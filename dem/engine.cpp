@@ -109,6 +109,15 @@ class Engine::PairKernel {
 
 namespace {
 
+// The pair kernel's loops are compiled twice, for AVX2 and for the baseline, and the processor's
+// picks one when the program loads (GCC function multiversioning). Not under the sanitizers,
+// whose instrumentation and ifunc resolvers do not mix.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(SCINCUS_SANITIZED)
+#define SCINCUS_DEM_SIMD_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define SCINCUS_DEM_SIMD_CLONES
+#endif
+
 // The pair loop. One instance per step holds the raw arrays; pair() is the whole contact
 // computation of one listed pair, shared by both phases so that they give the same bits.
 template <class Normal, class Tangential, bool kRotation>
@@ -117,6 +126,8 @@ class PairLoop {
   static constexpr bool kTorque = kRotation && !std::is_same_v<Tangential, NoFriction>;
   static constexpr bool kHistory = std::is_same_v<Tangential, CundallHistory>;
   static constexpr int kChunk = 128;
+  // Rows of a chunk's results: force on the first grain, n × F_t, and the new Cundall history.
+  static constexpr int kOut = kHistory ? 9 : 6;
 
   explicit PairLoop(Engine& e)
       : x_(e.particles().x.data()),
@@ -161,8 +172,11 @@ class PairLoop {
     return touch;
   }
 
-  // Force on i (f) and n × F_t (t) of the touching listed pair k = (i, j).
-  void contact(int i, int j, int k, double xi, double yi, double zi, double ri, Vec3& f, Vec3& t) {
+  // Force on i (f), n × F_t (t) and the new Cundall history (h) of the touching listed pair
+  // k = (i, j); the history is read here and written back by the caller (no scatter in the
+  // vectorized loop).
+  void contact(int i, int j, int k, double xi, double yi, double zi, double ri, Vec3& f, Vec3& t,
+               Vec3& h) {
     const double dx = x_[j] - xi, dy = y_[j] - yi, dz = z_[j] - zi;
     const double rj = rad_[j];
     const double d = root(dx * dx + dy * dy + dz * dz);
@@ -174,43 +188,112 @@ class PairLoop {
       v_rel = v_rel - cross(w, nrm);
     }
     const PairCoefficients& c = table_[sp_[i] * species_ + sp_[j]];
-    Vec3 h;
     if constexpr (kHistory) h = {pa_.hx[k], pa_.hy[k], pa_.hz[k]};
     contact_force<Normal, Tangential, kRotation>(nrm, ri + rj - d, v_rel, c, im_[i] + im_[j], dt_,
                                                  kt_ratio_, &h, f, t);
-    if constexpr (kHistory) {
-      pa_.hx[k] = h.x;
-      pa_.hy[k] = h.y;
-      pa_.hz[k] = h.z;
-    }
   }
 
-  // Phase 1 of block b: its cross pairs into the cross arrays.
-  void cross_pairs(std::size_t b) {
-    const int lo = blocks_.start[b], hi = blocks_.start[b + 1];
-    const int* split = blocks_.row_split.data();
-    int c = blocks_.cross_start[b];
-    for (int i = lo; i < hi; ++i) {
-      const double xi = x_[i], yi = y_[i], zi = z_[i], ri = rad_[i];
-      for (int k = split[i]; k < row_start_[i + 1]; ++k, ++c) {
-        Vec3 f, t;
-        const int j = pair_j_[k];
-        if (touching(j, k, xi, yi, zi, ri)) contact(i, j, k, xi, yi, zi, ri, f, t);
-        pa_.fx[std::size_t(c)] = f.x;
-        pa_.fy[std::size_t(c)] = f.y;
-        pa_.fz[std::size_t(c)] = f.z;
-        if constexpr (kTorque) {
-          pa_.tx[std::size_t(c)] = t.x;
-          pa_.ty[std::size_t(c)] = t.y;
-          pa_.tz[std::size_t(c)] = t.z;
-        }
+  // The contacts of a chunk, all touching: touch[q] is a listed pair, its force on the first
+  // grain and n × F_t go to column q of out. A straight loop without branches, gathers only, so
+  // that it vectorizes (each contact's bits do not depend on the lane it runs in: dem/ is compiled
+  // without FP contraction).
+  // Inlined into its (cloned) callers so that it is compiled for their instruction set; it works
+  // on a local copy of the loop so that the array pointers are known not to change while out is
+  // written (the compiler keeps them in registers, which is what lets the loop vectorize).
+  [[gnu::always_inline]] inline void touching_contacts(int m, const int* __restrict touch,
+                                                       double (&out)[kOut][kChunk]) {
+    PairLoop self = *this;
+    const int* __restrict pair_i = blocks_.pair_i.data();
+    for (int q = 0; q < m; ++q) {
+      const int k = touch[q];
+      const int i = pair_i[k], j = self.pair_j_[k];
+      Vec3 f, t, h;
+      self.contact(i, j, k, self.x_[i], self.y_[i], self.z_[i], self.rad_[i], f, t, h);
+      out[0][q] = f.x;
+      out[1][q] = f.y;
+      out[2][q] = f.z;
+      if constexpr (kTorque) {
+        out[3][q] = t.x;
+        out[4][q] = t.y;
+        out[5][q] = t.z;
+      }
+      if constexpr (kHistory) {
+        out[6][q] = h.x;
+        out[7][q] = h.y;
+        out[8][q] = h.z;
+      }
+    }
+    if constexpr (kHistory) {
+      for (int q = 0; q < m; ++q) {
+        const auto k = std::size_t(touch[q]);
+        pa_.hx[k] = out[6][q];
+        pa_.hy[k] = out[7][q];
+        pa_.hz[k] = out[8][q];
       }
     }
   }
 
+  // Lists the touching pairs among [k0, k1) (their pair index into touch, and position into
+  // slot) without a branch: a dense bed lists ≈ 40 % non-touching pairs within the skin.
+  // Only pairs with k < limit[first grain] count (the in-block part of each row).
+  int list_touching(int k0, int k1, const int* __restrict limit, int* __restrict touch) {
+    const int* __restrict pair_i = blocks_.pair_i.data();
+    int m = 0;
+    for (int k = k0; k < k1; ++k) {
+      const int i = pair_i[k];
+      touch[m] = k;
+      m += touching(pair_j_[k], k, x_[i], y_[i], z_[i], rad_[i]) & (k < limit[i]);
+    }
+    return m;
+  }
+
+  // Phase 1 of block b: its cross pairs into the cross arrays (zero where not touching).
+  SCINCUS_DEM_SIMD_CLONES void cross_pairs(std::size_t b) {
+    const int lo = blocks_.start[b], hi = blocks_.start[b + 1];
+    const int* split = blocks_.row_split.data();
+    const std::size_t c0 = std::size_t(blocks_.cross_start[b]);
+    const std::size_t c1 = std::size_t(blocks_.cross_start[b + 1]);
+    for (auto* v : {&pa_.fx, &pa_.fy, &pa_.fz, &pa_.tx, &pa_.ty, &pa_.tz}) {
+      if (!kTorque && v == &pa_.tx) break;
+      std::fill(v->begin() + std::ptrdiff_t(c0), v->begin() + std::ptrdiff_t(c1), 0.0);
+    }
+    int touch[kChunk] = {};  // initialized: GCC cannot see that only [0, m) is read
+    int slot[kChunk];
+    int m = 0;
+    int c = int(c0);
+    for (int i = lo; i < hi; ++i) {
+      const double xi = x_[i], yi = y_[i], zi = z_[i], ri = rad_[i];
+      for (int k = split[i]; k < row_start_[i + 1]; ++k, ++c) {
+        touch[m] = k;
+        slot[m] = c;
+        m += touching(pair_j_[k], k, xi, yi, zi, ri);
+        if (m == kChunk) m = store_cross(m, touch, slot);
+      }
+    }
+    store_cross(m, touch, slot);
+  }
+
+  // Computes m touching cross pairs and stores each at its slot of the cross arrays; returns 0.
+  [[gnu::always_inline]] inline int store_cross(int m, const int* touch, const int* slot) {
+    alignas(64) double out[kOut][kChunk];
+    touching_contacts(m, touch, out);
+    for (int q = 0; q < m; ++q) {
+      const auto c = std::size_t(slot[q]);
+      pa_.fx[c] = out[0][q];
+      pa_.fy[c] = out[1][q];
+      pa_.fz[c] = out[2][q];
+      if constexpr (kTorque) {
+        pa_.tx[c] = out[3][q];
+        pa_.ty[c] = out[4][q];
+        pa_.tz[c] = out[5][q];
+      }
+    }
+    return 0;
+  }
+
   // Phase 2 of block b: every grain of the block gets its total pair force and torque, summed in
   // the serial scatter order (incoming cross pairs, then in-block pairs in row order).
-  void block_forces(std::size_t b) {
+  SCINCUS_DEM_SIMD_CLONES void block_forces(std::size_t b) {
     const int lo = blocks_.start[b], hi = blocks_.start[b + 1];
     const int* split = blocks_.row_split.data();
     for (int i = lo; i < hi; ++i) {
@@ -228,43 +311,36 @@ class PairLoop {
         tz_[j] += pa_.tz[std::size_t(c)];
       }
     }
-    // The block's pairs as one flat range, in chunks: first the touching in-block pairs are
-    // listed without a branch (a dense bed lists ≈ 40 % non-touching pairs within the skin, and
-    // rows are short), then only those are computed. Sums go straight into the grains' arrays in
-    // ascending pair order, which is the serial order for every grain.
+    // The block's pairs as one flat range, in chunks: the touching in-block pairs are listed,
+    // computed together, then summed straight into the grains' arrays in ascending pair order,
+    // which is the serial order for every grain.
     const int* pair_i = blocks_.pair_i.data();
     const int kb = row_start_[lo], ke = row_start_[hi];
+    int touch[kChunk] = {};  // initialized: GCC cannot see that only [0, m) is read
+    alignas(64) double out[kOut][kChunk];
     for (int k0 = kb; k0 < ke; k0 += kChunk) {
-      const int k1 = std::min(ke, k0 + kChunk);
-      int touch[kChunk];
-      int m = 0;
-      for (int k = k0; k < k1; ++k) {
-        const int i = pair_i[k];
-        touch[m] = k;
-        m += touching(pair_j_[k], k, x_[i], y_[i], z_[i], rad_[i]) & (k < split[i]);
-      }
+      const int m = list_touching(k0, std::min(ke, k0 + kChunk), split, touch);
+      touching_contacts(m, touch, out);
       for (int q = 0; q < m; ++q) {
         const int k = touch[q];
         const int i = pair_i[k], j = pair_j_[k];
-        Vec3 f, t;
-        contact(i, j, k, x_[i], y_[i], z_[i], rad_[i], f, t);
-        fx_[i] += f.x;
-        fy_[i] += f.y;
-        fz_[i] += f.z;
-        fx_[j] -= f.x;
-        fy_[j] -= f.y;
-        fz_[j] -= f.z;
+        fx_[i] += out[0][q];
+        fy_[i] += out[1][q];
+        fz_[i] += out[2][q];
+        fx_[j] -= out[0][q];
+        fy_[j] -= out[1][q];
+        fz_[j] -= out[2][q];
         if constexpr (kTorque) {
-          tx_[i] += t.x;
-          ty_[i] += t.y;
-          tz_[i] += t.z;
-          tx_[j] += t.x;
-          ty_[j] += t.y;
-          tz_[j] += t.z;
+          tx_[i] += out[3][q];
+          ty_[i] += out[4][q];
+          tz_[i] += out[5][q];
+          tx_[j] += out[3][q];
+          ty_[j] += out[4][q];
+          tz_[j] += out[5][q];
         }
       }
     }
-    // Each row's cross pairs come last in its row; no later in-block pair touches grain i again.
+  // Each row's cross pairs come last in its row; no later in-block pair touches grain i again.
     int c = blocks_.cross_start[b];
     for (int i = lo; i < hi; ++i) {
       for (int k = split[i]; k < row_start_[i + 1]; ++k, ++c) {
@@ -460,72 +536,144 @@ void Engine::run(std::int64_t steps) {
   for (std::int64_t s = 0; s < steps; ++s) step();
 }
 
+// The integrator loops stream every grain array once; raw restrict pointers and the rotation
+// switch as a template parameter let them vectorize (through the vectors' references, the
+// compiler must assume that a store moves the arrays).
+namespace {
+struct KickArrays {
+  double* __restrict x;
+  double* __restrict y;
+  double* __restrict z;
+  double* __restrict vx;
+  double* __restrict vy;
+  double* __restrict vz;
+  double* __restrict wx;
+  double* __restrict wy;
+  double* __restrict wz;
+  double* __restrict fx;
+  double* __restrict fy;
+  double* __restrict fz;
+  const double* __restrict tx;
+  const double* __restrict ty;
+  const double* __restrict tz;
+  const double* __restrict mass;
+  const double* __restrict inv_mass;
+  const double* __restrict inv_inertia;
+  explicit KickArrays(Particles& p)
+      : x(p.x.data()),
+        y(p.y.data()),
+        z(p.z.data()),
+        vx(p.vx.data()),
+        vy(p.vy.data()),
+        vz(p.vz.data()),
+        wx(p.wx.data()),
+        wy(p.wy.data()),
+        wz(p.wz.data()),
+        fx(p.fx.data()),
+        fy(p.fy.data()),
+        fz(p.fz.data()),
+        tx(p.tx.data()),
+        ty(p.ty.data()),
+        tz(p.tz.data()),
+        mass(p.mass.data()),
+        inv_mass(p.inv_mass.data()),
+        inv_inertia(p.inv_inertia.data()) {}
+};
+
+// v += h · F/m, ω += h · T/I (rotation) for grains [lo, hi).
+template <bool kRotation>
+inline void half_kick(const KickArrays& a, int lo, int hi, double h) {
+  for (int i = lo; i < hi; ++i) {
+    const double s = h * a.inv_mass[i];
+    a.vx[i] += s * a.fx[i];
+    a.vy[i] += s * a.fy[i];
+    a.vz[i] += s * a.fz[i];
+    if constexpr (kRotation) {
+      const double b = h * a.inv_inertia[i];
+      a.wx[i] += b * a.tx[i];
+      a.wy[i] += b * a.ty[i];
+      a.wz[i] += b * a.tz[i];
+    }
+  }
+}
+}  // namespace
+
 void Engine::kick_drift() {
+  if (scene_.contact.rotation) {
+    kick_drift_with<true>();
+  } else {
+    kick_drift_with<false>();
+  }
+}
+
+// The opening half kick and the drift; the largest squared displacement since the last
+// neighbour build is reduced over threads (max is exact, so the result is thread-independent).
+template <bool kRotation>
+void Engine::kick_drift_with() {
   const int n = int(p_.size());
   const double h = 0.5 * options_.dt_s;
   const double dt = options_.dt_s;
+  const KickArrays a(p_);
+  const double* __restrict x0 = x0_.data();
+  const double* __restrict y0 = y0_.data();
+  const double* __restrict z0 = z0_.data();
   double max_d2 = 0.0;
-  const bool rot = scene_.contact.rotation;
-  Particles& p = p_;
-  const double* x0 = x0_.data();
-  const double* y0 = y0_.data();
-  const double* z0 = z0_.data();
-#pragma omp parallel for schedule(static) reduction(max : max_d2) num_threads(threads_)
-  for (int i = 0; i < n; ++i) {
-    const double a = h * p.inv_mass[i];
-    p.vx[i] += a * p.fx[i];
-    p.vy[i] += a * p.fy[i];
-    p.vz[i] += a * p.fz[i];
-    p.x[i] += dt * p.vx[i];
-    p.y[i] += dt * p.vy[i];
-    p.z[i] += dt * p.vz[i];
-    if (rot) {
-      const double b = h * p.inv_inertia[i];
-      p.wx[i] += b * p.tx[i];
-      p.wy[i] += b * p.ty[i];
-      p.wz[i] += b * p.tz[i];
+#pragma omp parallel num_threads(threads_) reduction(max : max_d2)
+  {
+    const auto [lo, hi] = thread_range(n);
+    half_kick<kRotation>(a, lo, hi, h);
+    for (int i = lo; i < hi; ++i) {
+      a.x[i] += dt * a.vx[i];
+      a.y[i] += dt * a.vy[i];
+      a.z[i] += dt * a.vz[i];
+      const double dx = a.x[i] - x0[i], dy = a.y[i] - y0[i], dz = a.z[i] - z0[i];
+      max_d2 = std::max(max_d2, dx * dx + dy * dy + dz * dz);
     }
-    const double dx = p.x[i] - x0[i], dy = p.y[i] - y0[i], dz = p.z[i] - z0[i];
-    max_d2 = std::max(max_d2, dx * dx + dy * dy + dz * dz);
   }
   max_displacement2_ = max_d2;
 }
 
 void Engine::kick() {
-  if (gravity_effect_ != nullptr) {
-    const auto& g = scene_.gravity->acceleration_m_s2;
-    kick_with<true>(g[0], g[1], g[2]);
-  } else {
-    kick_with<false>(0.0, 0.0, 0.0);
-  }
+  const bool gravity = gravity_effect_ != nullptr;
+  const bool rot = scene_.contact.rotation;
+  if (gravity && rot) kick_with<true, true>();
+  if (gravity && !rot) kick_with<true, false>();
+  if (!gravity && rot) kick_with<false, true>();
+  if (!gravity && !rot) kick_with<false, false>();
 }
 
 // The closing half kick, with gravity folded in: F += m g (the same sum, in the same place per
 // grain, as the Gravity effect would make) then v += dt/2 · F/m. Without gravity F is untouched.
-template <bool Gravity>
-void Engine::kick_with(double gx, double gy, double gz) {
+template <bool kGravity, bool kRotation>
+void Engine::kick_with() {
   const int n = int(p_.size());
   const double h = 0.5 * options_.dt_s;
-  const bool rot = scene_.contact.rotation;
-  Particles& p = p_;
-#pragma omp parallel for schedule(static) num_threads(threads_)
-  for (int i = 0; i < n; ++i) {
-    if constexpr (Gravity) {
-      p.fx[i] += p.mass[i] * gx;
-      p.fy[i] += p.mass[i] * gy;
-      p.fz[i] += p.mass[i] * gz;
-    }
-    const double a = h * p.inv_mass[i];
-    p.vx[i] += a * p.fx[i];
-    p.vy[i] += a * p.fy[i];
-    p.vz[i] += a * p.fz[i];
-    if (rot) {
-      const double b = h * p.inv_inertia[i];
-      p.wx[i] += b * p.tx[i];
-      p.wy[i] += b * p.ty[i];
-      p.wz[i] += b * p.tz[i];
-    }
+  const KickArrays a(p_);
+  double gx = 0.0, gy = 0.0, gz = 0.0;
+  if constexpr (kGravity) {
+    const auto& g = scene_.gravity->acceleration_m_s2;
+    gx = g[0], gy = g[1], gz = g[2];
   }
+#pragma omp parallel num_threads(threads_)
+  {
+    const auto [lo, hi] = thread_range(n);
+    if constexpr (kGravity) {
+      for (int i = lo; i < hi; ++i) {
+        a.fx[i] += a.mass[i] * gx;
+        a.fy[i] += a.mass[i] * gy;
+        a.fz[i] += a.mass[i] * gz;
+      }
+    }
+    half_kick<kRotation>(a, lo, hi, h);
+  }
+}
+
+// This thread's contiguous share of [0, n) inside a parallel region (the schedule(static) split).
+std::pair<int, int> Engine::thread_range(int n) {
+  const int t = omp_get_thread_num(), count = omp_get_num_threads();
+  const int base = n / count, extra = n % count;
+  const int lo = t * base + std::min(t, extra);
+  return {lo, lo + base + (t < extra ? 1 : 0)};
 }
 
 void Engine::build_neighbours() {

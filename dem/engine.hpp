@@ -16,6 +16,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "dem/contact.hpp"
@@ -138,9 +139,12 @@ class Engine {
   void build_blocks();
   void run_phase(Phase phase);
   void kick_drift();
+  template <bool kRotation>
+  void kick_drift_with();
   void kick();
-  template <bool Gravity>
-  void kick_with(double gx, double gy, double gz);
+  template <bool kGravity, bool kRotation>
+  void kick_with();
+  static std::pair<int, int> thread_range(int n);
   void check_safety();
 
   Scene scene_;
