@@ -340,7 +340,7 @@ class PairLoop {
         }
       }
     }
-  // Each row's cross pairs come last in its row; no later in-block pair touches grain i again.
+    // Each row's cross pairs come last in its row; no later in-block pair touches grain i again.
     int c = blocks_.cross_start[b];
     for (int i = lo; i < hi; ++i) {
       for (int k = split[i]; k < row_start_[i + 1]; ++k, ++c) {
