@@ -104,7 +104,8 @@ struct Engine::Blocks {
 class Engine::PairKernel {
  public:
   virtual ~PairKernel() = default;
-  virtual void pair_forces(Engine& e) = 0;
+  // finish: call Engine::finish_block for each block as soon as its pair forces are complete.
+  virtual void pair_forces(Engine& e, bool finish) = 0;
 };
 
 namespace {
@@ -394,17 +395,27 @@ class PairLoop {
 template <class Normal, class Tangential, bool kRotation>
 class PairKernelImpl final : public Engine::PairKernel {
  public:
-  void pair_forces(Engine& e) override {
+  void pair_forces(Engine& e, bool finish) override {
     PairLoop<Normal, Tangential, kRotation> loop(e);
-    const int blocks = int(e.blocks().count());
-    if (blocks == 1) {
-      loop.block_forces(0);  // serial: no cross pairs, no OpenMP region
+    const Engine::Blocks& blocks = e.blocks();
+    const int count = int(blocks.count());
+    if (count == 1) {  // serial: no cross pairs, no OpenMP region
+      loop.block_forces(0);
+      if (finish) e.finish_block(0, int(e.particles().size()));
       return;
     }
-#pragma omp parallel for schedule(static, 1) num_threads(e.threads())
-    for (int b = 0; b < blocks; ++b) loop.cross_pairs(std::size_t(b));
-#pragma omp parallel for schedule(static, 1) num_threads(e.threads())
-    for (int b = 0; b < blocks; ++b) loop.block_forces(std::size_t(b));
+    // One region: every block's cross pairs, a barrier, then each block's own sums and what the
+    // engine fused after them (block b is thread b's with schedule(static, 1)).
+#pragma omp parallel num_threads(e.threads())
+    {
+#pragma omp for schedule(static, 1)
+      for (int b = 0; b < count; ++b) loop.cross_pairs(std::size_t(b));
+#pragma omp for schedule(static, 1) nowait
+      for (int b = 0; b < count; ++b) {
+        loop.block_forces(std::size_t(b));
+        if (finish) e.finish_block(blocks.start[std::size_t(b)], blocks.start[std::size_t(b) + 1]);
+      }
+    }
   }
 };
 
@@ -470,10 +481,15 @@ Engine::Engine(const Scene& scene, Particles particles, const EngineOptions& opt
 
 Engine::~Engine() = default;
 
+void GrainRangeEffect::apply(Engine& engine) {
+  prepare(engine);
+  apply_range(engine, 0, int(engine.particles().size()));
+}
+
 void Engine::add_effect(std::unique_ptr<Effect> effect) {
   phase_effects_[int(effect->phase())].push_back(effect.get());
   effects_.push_back(std::move(effect));
-  forces_valid_ = false;
+  forces_valid_ = false;  // the next step recomputes the forces and re-plans the force region
 }
 
 std::vector<std::string> Engine::effects() const {
@@ -492,17 +508,41 @@ void Engine::compute_forces() {
   const double max_allowed = 0.25 * options_.skin_m * options_.skin_m;
   if (force_rebuild_ || max_displacement2_ > max_allowed) build_neighbours();
   run_phase(Phase::neighbours);
-  kernel_->pair_forces(*this);
+  kernel_->pair_forces(*this, false);
   run_phase(Phase::wall_forces);
   run_phase(Phase::body_forces);
   run_phase(Phase::intruder_forces);
   forces_valid_ = true;
 }
 
+void Engine::plan_force_region() {
+  fused_walls_.clear();
+  fused_kick_ = false;
+  if (!phase_effects_[int(Phase::pair_forces)].empty()) return;
+  for (Effect* e : phase_effects_[int(Phase::wall_forces)]) {
+    auto* ranged = dynamic_cast<GrainRangeEffect*>(e);
+    if (ranged == nullptr) {
+      fused_walls_.clear();
+      return;
+    }
+    fused_walls_.push_back(ranged);
+  }
+  const auto& body = phase_effects_[int(Phase::body_forces)];
+  const bool only_gravity =
+      std::all_of(body.begin(), body.end(), [&](const Effect* e) { return e == gravity_effect_; });
+  fused_kick_ = only_gravity && phase_effects_[int(Phase::intruder_forces)].empty();
+}
+
+void Engine::finish_block(int lo, int hi) {
+  for (GrainRangeEffect* e : fused_walls_) e->apply_range(*this, lo, hi);
+  if (fused_kick_) kick_range(lo, hi);
+}
+
 void Engine::step() {
   if (!forces_valid_) {
     run_phase(Phase::intruder_motion);
     compute_forces();
+    plan_force_region();
     ke_reference_ = kinetic_energy();
     for (std::size_t i = 0; i < p_.size(); ++i) {
       const double v = scene_.run.expected_speed_m_s;
@@ -517,14 +557,16 @@ void Engine::step() {
   if (force_rebuild_ || max_displacement2_ > max_allowed) build_neighbours();
   run_phase(Phase::neighbours);
   run_phase(Phase::intruder_motion);
-  kernel_->pair_forces(*this);
+  for (GrainRangeEffect* e : fused_walls_) e->prepare(*this);
+  // The force region: pair forces, then per block the fused walls and kick (plan_force_region).
+  kernel_->pair_forces(*this, !fused_walls_.empty() || fused_kick_);
   run_phase(Phase::pair_forces);
-  run_phase(Phase::wall_forces);
+  if (fused_walls_.empty()) run_phase(Phase::wall_forces);
   for (Effect* e : phase_effects_[int(Phase::body_forces)]) {
     if (e != gravity_effect_) e->apply(*this);
   }
   run_phase(Phase::intruder_forces);
-  kick();  // adds gravity (fused) before the half kick
+  if (!fused_kick_) kick();  // adds gravity (fused) before the half kick
   run_phase(Phase::kick);
   run_phase(Phase::intruder_dynamics);
   run_phase(Phase::record);
@@ -634,38 +676,38 @@ void Engine::kick_drift_with() {
 }
 
 void Engine::kick() {
-  const bool gravity = gravity_effect_ != nullptr;
-  const bool rot = scene_.contact.rotation;
-  if (gravity && rot) kick_with<true, true>();
-  if (gravity && !rot) kick_with<true, false>();
-  if (!gravity && rot) kick_with<false, true>();
-  if (!gravity && !rot) kick_with<false, false>();
-}
-
-// The closing half kick, with gravity folded in: F += m g (the same sum, in the same place per
-// grain, as the Gravity effect would make) then v += dt/2 · F/m. Without gravity F is untouched.
-template <bool kGravity, bool kRotation>
-void Engine::kick_with() {
-  const int n = int(p_.size());
-  const double h = 0.5 * options_.dt_s;
-  const KickArrays a(p_);
-  double gx = 0.0, gy = 0.0, gz = 0.0;
-  if constexpr (kGravity) {
-    const auto& g = scene_.gravity->acceleration_m_s2;
-    gx = g[0], gy = g[1], gz = g[2];
-  }
 #pragma omp parallel num_threads(threads_)
   {
-    const auto [lo, hi] = thread_range(n);
-    if constexpr (kGravity) {
-      for (int i = lo; i < hi; ++i) {
-        a.fx[i] += a.mass[i] * gx;
-        a.fy[i] += a.mass[i] * gy;
-        a.fz[i] += a.mass[i] * gz;
-      }
-    }
-    half_kick<kRotation>(a, lo, hi, h);
+    const auto [lo, hi] = thread_range(int(p_.size()));
+    kick_range(lo, hi);
   }
+}
+
+void Engine::kick_range(int lo, int hi) {
+  const bool gravity = gravity_effect_ != nullptr;
+  const bool rot = scene_.contact.rotation;
+  if (gravity && rot) kick_with<true, true>(lo, hi);
+  if (gravity && !rot) kick_with<true, false>(lo, hi);
+  if (!gravity && rot) kick_with<false, true>(lo, hi);
+  if (!gravity && !rot) kick_with<false, false>(lo, hi);
+}
+
+// The closing half kick of grains [lo, hi), with gravity folded in: F += m g (the same sum, in
+// the same place per grain, as the Gravity effect would make) then v += dt/2 · F/m. Without
+// gravity F is untouched.
+template <bool kGravity, bool kRotation>
+void Engine::kick_with(int lo, int hi) {
+  const KickArrays a(p_);
+  if constexpr (kGravity) {
+    const auto& g = scene_.gravity->acceleration_m_s2;
+    const double gx = g[0], gy = g[1], gz = g[2];
+    for (int i = lo; i < hi; ++i) {
+      a.fx[i] += a.mass[i] * gx;
+      a.fy[i] += a.mass[i] * gy;
+      a.fz[i] += a.mass[i] * gz;
+    }
+  }
+  half_kick<kRotation>(a, lo, hi, 0.5 * options_.dt_s);
 }
 
 // This thread's contiguous share of [0, n) inside a parallel region (the schedule(static) split).

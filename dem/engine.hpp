@@ -53,6 +53,18 @@ class Effect {
   virtual std::size_t bytes() const { return 0; }
 };
 
+// An effect whose work splits by grain (as LAMMPS's per-atom fixes): apply_range touches only
+// grains [lo, hi) — their forces, torques and its own per-grain state. The engine then runs it on
+// each thread's block inside the force region, right after that block's pair forces, which gives
+// every grain the same sums in the same order as a serial run.
+class GrainRangeEffect : public Effect {
+ public:
+  // Serial work before the ranges of a step (e.g. a near list after a neighbour build).
+  virtual void prepare(Engine& /*engine*/) {}
+  virtual void apply_range(Engine& engine, int lo, int hi) = 0;
+  void apply(Engine& engine) final;
+};
+
 // A plane wall: points p with dot(p − point, normal) ≥ 0 are inside.
 struct Wall {
   std::string name;
@@ -142,9 +154,18 @@ class Engine {
   template <bool kRotation>
   void kick_drift_with();
   void kick();
+  void kick_range(int lo, int hi);
   template <bool kGravity, bool kRotation>
-  void kick_with();
+  void kick_with(int lo, int hi);
   static std::pair<int, int> thread_range(int n);
+  void plan_force_region();
+
+ public:
+  // Called by the pair kernel for each block once its pair forces are complete (inside the
+  // force region when threads > 1): the fused wall effects, then the fused closing kick.
+  void finish_block(int lo, int hi);
+
+ private:
   void check_safety();
 
   Scene scene_;
@@ -158,6 +179,11 @@ class Engine {
   std::vector<std::unique_ptr<Effect>> effects_;
   std::vector<std::vector<Effect*>> phase_effects_;
   const Effect* gravity_effect_ = nullptr;  // applied inside kick() during step()
+  // What step() runs inside the force region (plan_force_region): the wall effects when each is
+  // a GrainRangeEffect and nothing runs between the pair forces and them, and the closing kick
+  // when nothing serial runs between the walls and it either.
+  std::vector<GrainRangeEffect*> fused_walls_;
+  bool fused_kick_ = false;
 
   // Neighbour list: half list in CSR form (row i holds j > i, ascending).
   std::vector<int> row_start_, pair_j_;

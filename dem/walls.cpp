@@ -1,4 +1,5 @@
 // Container walls (planes) and gravity: the force effects the engine assembles itself.
+#include <algorithm>
 #include <string>
 
 #include "dem/contact_law.hpp"
@@ -7,12 +8,10 @@
 namespace scincus::dem {
 namespace {
 
-constexpr int kWallParallelMin = 4096;  // grains near one wall
-
 // One declared plane. Uses the grain–grain kernel variant with the wall as a body of infinite mass
 // and radius; the Cundall history per grain follows reordering.
 template <class Normal, class Tangential, bool kRotation>
-class WallContacts final : public Effect {
+class WallContacts final : public GrainRangeEffect {
  public:
   WallContacts(Wall wall, std::size_t grains)
       : wall_(std::move(wall)), name_("Wall:" + wall_.name) {
@@ -37,21 +36,21 @@ class WallContacts final : public Effect {
       }
     }
   }
-  void apply(Engine& e) override {
+  void prepare(Engine& e) override {
     if (e.neighbour_builds() != listed_at_build_) list_near(e);
+  }
+  // The near grains in [lo, hi): near_ is in ascending grain order.
+  void apply_range(Engine& e, int lo, int hi) override {
     Particles& p = e.particles();
-    const int count = int(near_.size());
     const int* near = near_.data();
+    const int begin = int(std::lower_bound(near_.begin(), near_.end(), lo) - near_.begin());
+    const int count = int(std::lower_bound(near_.begin(), near_.end(), hi) - near_.begin());
     const Vec3 nw = wall_.normal;
     const Vec3 n_ij = (-1.0) * nw;  // from the grain towards the wall
     const double px = wall_.point.x, py = wall_.point.y, pz = wall_.point.z;
     const double dt = e.dt();
     const double kt_ratio = e.scene().contact.tangential_stiffness_ratio;
-    // A wall touches only the grains near it (hundreds to a few thousand): below kWallParallelMin
-    // an OpenMP fork/join costs more than the loop. Each grain is updated by one iteration, so
-    // the result is the same either way.
-#pragma omp parallel for schedule(static) num_threads(e.threads()) if (count >= kWallParallelMin)
-    for (int q = 0; q < count; ++q) {
+    for (int q = begin; q < count; ++q) {
       const int i = near[q];
       const double dist = (p.x[i] - px) * nw.x + (p.y[i] - py) * nw.y + (p.z[i] - pz) * nw.z;
       const double r = p.radius[i];
