@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include "dem/simulation.hpp"
 #include "tests/dem/dem_test_support.hpp"
+#include "tests/support/test_support.hpp"
 
 namespace scincus::dem {
 namespace {
@@ -119,13 +121,17 @@ Scene pour_scene(TangentialModel t) {
   return s;
 }
 
+// Every per-grain state array, indexed by the grain's stable id (the engine reorders grains).
 std::vector<double> state_by_id(const Engine& e) {
   const Particles& p = e.particles();
-  std::vector<double> out(p.size() * 6);
+  const std::vector<const std::vector<double>*> arrays{&p.x,  &p.y,  &p.z,  &p.vx, &p.vy,
+                                                       &p.vz, &p.wx, &p.wy, &p.wz, &p.fx,
+                                                       &p.fy, &p.fz, &p.tx, &p.ty, &p.tz};
+  std::vector<double> out(p.size() * arrays.size());
   for (std::size_t i = 0; i < p.size(); ++i) {
-    const std::size_t k = std::size_t(p.id[i]) * 6;
-    out[k] = p.x[i], out[k + 1] = p.y[i], out[k + 2] = p.z[i];
-    out[k + 3] = p.vx[i], out[k + 4] = p.wy[i], out[k + 5] = p.fz[i];
+    for (std::size_t a = 0; a < arrays.size(); ++a) {
+      out[std::size_t(p.id[i]) * arrays.size() + a] = (*arrays[a])[i];
+    }
   }
   return out;
 }
@@ -140,12 +146,34 @@ TEST(Determinism, OneAndTwoThreadsGiveIdenticalResults) {
       grains.vx[i] = u(rng), grains.vy[i] = u(rng), grains.vz[i] = u(rng);
     }
     Engine one = testing::make_engine(s, grains, 1);
-    Engine two = testing::make_engine(s, grains, 2);
     one.run(400);
-    two.run(400);
     EXPECT_GT(one.neighbour_builds(), 2);
-    EXPECT_EQ(state_by_id(one), state_by_id(two));  // bit for bit
+    // Two threads: one block boundary; three: a middle block with cross pairs both ways. Walls
+    // and the closing kick run per block inside the force region, gravity is fused into the kick.
+    for (int threads : {2, 3}) {
+      Engine many = testing::make_engine(s, grains, threads);
+      many.run(400);
+      EXPECT_EQ(state_by_id(one), state_by_id(many)) << threads << " threads";  // bit for bit
+    }
   }
+}
+
+TEST(Determinism, SwimmerRunIsTheSameOnOneAndTwoThreads) {
+  // With an intruder the closing kick runs after the (serial) body forces, outside the force
+  // region: the other path through the step. tiny_swimmer.toml, a quarter cycle.
+  Scene s = load_scene(scincus::testing::source_dir() / "dem" / "scenes" / "tiny_swimmer.toml");
+  s.run.duration_s = 0.25 / s.swimmer->f_hz;
+  const Particles bed = prepare_bed(s, generate_grains(s), 1).grains;
+  RunOptions options;
+  options.threads = 1;
+  const RunResult one = run_scene_on(s, bed, options);
+  options.threads = 2;
+  const RunResult two = run_scene_on(s, bed, options);
+  ASSERT_TRUE(one.swimmer && two.swimmer);
+  ASSERT_GT(one.swimmer->times_s.size(), 10u);
+  EXPECT_EQ(one.swimmer->x_m, two.swimmer->x_m);
+  EXPECT_EQ(one.swimmer->heading_rad, two.swimmer->heading_rad);
+  EXPECT_TRUE(one.swimmer->torque.values == two.swimmer->torque.values);
 }
 
 TEST(Determinism, SameSeedSameResultsAndAnotherSeedDiffers) {
