@@ -76,14 +76,14 @@ TEST(RodDrag, AnisotropicPerpendicularOverParallel) {
   EXPECT_GT(across.f_perp_n, 2.0 * along.f_par_n) << across.f_perp_n << " " << along.f_par_n;
 }
 
-// Speed independence needs the quasi-static regime, inertial number I = γ̇ d / √(P/ρ) ≲ 0.1. On
-// the shallow tiny bed above (rod centre 1.15 cm deep, P ≈ 170 Pa, I ≈ 0.3 at 20 cm/s) the drag
-// rose 1.5× from 5 to 20 cm/s. dem/scenes/tiny_rod_speed.toml puts the rod deeper: a 2.1 cm slab
-// the rod spans, its centre 2.5 cm deep (2500 grains; 28 s CPU for both drags). Measured there:
-// 5 cm/s 0.250 ± 0.008 N, 20 cm/s 0.334 ± 0.019 N, ratio 1.33 ± 0.09 (block SE); with G_n = 0 the
-// ratio is 1.28 ± 0.10, so it is the granular flow (rate-dependent friction at I ≈ 0.1–0.2), not
-// the normal damping. The excess over 1 is 3.6 standard errors, so the bed is not too noisy: the
-// drag is rate-dependent at this size. DISABLED, and reported (docs/dem.md).
+// Speed independence needs the quasi-static regime, inertial number I = γ̇ d / √(P/ρ) ≪ I0 ≈ 0.3.
+// On the shallow tiny bed above (rod centre 1.15 cm deep, P ≈ 170 Pa, I ≈ 0.3 at 20 cm/s) the
+// drag rose 1.5× from 5 to 20 cm/s. dem/scenes/tiny_rod_speed.toml puts the rod deeper: a 2.1 cm
+// slab the rod spans, its centre 2.5 cm deep (2500 grains; 18 s CPU for both drags). Measured
+// there: 5 cm/s 0.275 ± 0.009 N, 20 cm/s 0.344 ± 0.021 N, ratio 1.25 ± 0.09 (block SE); with
+// G_n = 0 the ratio was 1.28 ± 0.10, so it is the granular flow (rate-dependent friction at
+// I ≈ 0.03–0.1), not the normal damping. The drag is rate-dependent at this depth. DISABLED, and
+// reported (docs/dem.md); the deeper test below says why.
 struct SpeedBed {
   explicit SpeedBed(const std::string& name) : scene(load_scene(scene_path(name))) {
     grains = prepare_bed(scene, generate_grains(scene), 1).grains;
@@ -160,9 +160,24 @@ TEST(RodDrag, DISABLED_SpeedIndependentBetweenFiveAndTwentyCmPerSecond) {
 }
 
 // The same at the seed's depth (dem/scenes/rod_speed_deep.toml: 16 mm rod, centre 7.6 cm deep,
-// 6300 grains; 2 min CPU, so DISABLED: run with --gtest_also_run_disabled_tests). Measured: 5 cm/s
-// 1.730 ± 0.035 N, 20 cm/s 1.918 ± 0.097 N, ratio 1.109 ± 0.060: three times deeper, the rate
-// dependence falls from 33 % to 11 %, on the 10 % bound within its error (fails by 0.009).
+// 6300 grains; 55 s CPU; DISABLED: run with --gtest_also_run_disabled_tests). Measured: 5 cm/s
+// 1.757 ± 0.038 N, 20 cm/s 2.011 ± 0.13 N, ratio 1.145 ± 0.077 (and the 20 cm/s overlap reaches
+// 2.3 % of a radius). Three times deeper than tiny_rod_speed the excess falls from 25 % to 13 %,
+// but it is not noise, nor the contact law's rate-dependent parts. Ten drag pairs (3 cm travel,
+// window 1.2–3 cm, bed seeds 1–3) give 1.127 ± 0.008 (SE from their scatter, sd 0.024; the
+// 10-block SE, 0.05–0.10, overstates it: the 20 cm/s force rings at ≈ 30 Hz, slower than a
+// block), and the ratio does not move towards 1 when the Coulomb one-step cap (viscous below
+// μ F_n / stop_gain ≈ 2 mm/s between grains, ≈ 2 cm/s at the rod) is shrunk or removed:
+// dt_fraction 0.05: 1.124, 1.125, 1.152; 0.025: 1.087, 1.161, 1.105; 0.0125: 1.123, 1.129;
+// Cundall–Strack between grains: 1.159, 1.108. What is left is the granular flow's own rate
+// dependence, μ(I): P ≈ 0.9–1.1 kPa, γ̇ ≈ v / rod height, so I ≈ 0.016 at 5 cm/s and 0.065 at
+// 20 cm/s, where μ(I) = μ_s + Δμ / (1 + I0 / I) (Δμ ≈ 0.26, I0 ≈ 0.28, Jop et al. 2006) rises
+// by 0.035, +9–13 % of μ. As μ(I) predicts (I ∝ 1/√P), the excess falls as 1/√depth: 0.25 at
+// 2.5 cm, 0.127 at 7.6 cm, 0.10 ± 0.02 at 12 cm (8970 grains; 1.084, 1.119). Robustly within
+// 10 % (excess ≲ 0.08) would take a rod ≈ 19 cm deep, and a bed only 19 cm tall of these grains
+// already overlaps > 1 % of a radius at rest (prepare_bed refuses it). The seed's speed
+// independence holds for I ≲ 0.01: 0.3 mm grains (I ∝ d), not 3 mm ones at 20 cm/s. DISABLED,
+// and reported (docs/dem.md).
 TEST(RodDrag, DISABLED_SpeedIndependentAtTheSeedsDepth) {
   expect_speed_independent(steady_drag("rod_speed_deep.toml", 0.05, 0.025, 0.012),
                            steady_drag("rod_speed_deep.toml", 0.2, 0.025, 0.012));
