@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 
 #include "core/body_wave.hpp"
@@ -120,6 +121,8 @@ BodyBox rod_box(const Scene& scene, const IntruderSettings& rod, double surface_
 
 // Grain–box contacts of a set of boxes; the grain forces are added, the body forces and torques
 // (about each box centre) returned. Serial over grains, so the body sums have a fixed order.
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
 template <class Normal, class Tangential, bool kRotation>
 void body_contacts(Engine& e, const std::vector<BodyBox>& boxes, std::vector<Vec3>& force,
                    std::vector<Vec3>& torque) {
@@ -130,9 +133,26 @@ void body_contacts(Engine& e, const std::vector<BodyBox>& boxes, std::vector<Vec
   double r_max = 0.0;
   for (double r : p.radius) r_max = std::max(r_max, r);
   for (std::size_t b = 0; b < boxes.size(); ++b) reach[b] = bounding_radius(boxes[b]) + r_max;
+  // The axis-aligned box around every segment's reach sphere: a grain outside it touches no
+  // segment, so each grain pays one box test instead of one sphere test per segment (a 50-segment
+  // swimmer in 6 × 10⁴ grains spent as long here as in the pair kernel). The visiting order, and
+  // so every sum, is unchanged.
+  Vec3 lo{kInf, kInf, kInf}, hi{-kInf, -kInf, -kInf};
+  for (std::size_t b = 0; b < boxes.size(); ++b) {
+    const Vec3& c = boxes[b].centre;
+    lo = {std::min(lo.x, c.x - reach[b]), std::min(lo.y, c.y - reach[b]),
+          std::min(lo.z, c.z - reach[b])};
+    hi = {std::max(hi.x, c.x + reach[b]), std::max(hi.y, c.y + reach[b]),
+          std::max(hi.z, c.z + reach[b])};
+  }
   const double mu = e.scene().contact.body_mu;
   for (std::size_t i = 0; i < p.size(); ++i) {
     const Vec3 c{p.x[i], p.y[i], p.z[i]};
+    // Negated so that a NaN position is not skipped (it must reach the blow-up check).
+    if (!(c.x >= lo.x && c.x <= hi.x && c.y >= lo.y && c.y <= hi.y && c.z >= lo.z && c.z <= hi.z) &&
+        std::isfinite(c.x + c.y + c.z)) {
+      continue;
+    }
     for (std::size_t b = 0; b < boxes.size(); ++b) {
       const Vec3 d = c - boxes[b].centre;
       if (dot(d, d) > reach[b] * reach[b]) continue;

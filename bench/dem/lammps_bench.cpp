@@ -250,9 +250,10 @@ int main(int argc, char** argv) {
       const double cpu0 = process_cpu_s();
       const dem::RunResult r = dem::run_scene_on(scene, bed, options);
       const double cpu = process_cpu_s() - cpu0;
-      std::printf("%-28s %10.3f %10.3f %18.4g %18.4g\n",
+      std::printf("%-28s %10.3f %10.3f %18.4g %18.4g   (%lld neighbour builds)\n",
                   ("scincus, " + std::to_string(threads) + " thread(s)").c_str(), r.wall_s, cpu,
-                  r.particle_steps_per_s, double(r.particles) * double(steps) / cpu);
+                  r.particle_steps_per_s, double(r.particles) * double(steps) / cpu,
+                  static_cast<long long>(r.neighbour_builds));
       std::fflush(stdout);
     }
   }
