@@ -119,6 +119,52 @@ namespace {
 #define SCINCUS_DEM_SIMD_CLONES
 #endif
 
+// Restrict pointers to the grain arrays, for the hot loops: through the vectors' references the
+// compiler must assume that a store to one array moves the others, which stops vectorization.
+struct GrainArrays {
+  double* __restrict x;
+  double* __restrict y;
+  double* __restrict z;
+  double* __restrict vx;
+  double* __restrict vy;
+  double* __restrict vz;
+  double* __restrict wx;
+  double* __restrict wy;
+  double* __restrict wz;
+  double* __restrict fx;
+  double* __restrict fy;
+  double* __restrict fz;
+  double* __restrict tx;
+  double* __restrict ty;
+  double* __restrict tz;
+  const double* __restrict radius;
+  const double* __restrict mass;
+  const double* __restrict inv_mass;
+  const double* __restrict inv_inertia;
+  const int* __restrict species;
+  explicit GrainArrays(Particles& p)
+      : x(p.x.data()),
+        y(p.y.data()),
+        z(p.z.data()),
+        vx(p.vx.data()),
+        vy(p.vy.data()),
+        vz(p.vz.data()),
+        wx(p.wx.data()),
+        wy(p.wy.data()),
+        wz(p.wz.data()),
+        fx(p.fx.data()),
+        fy(p.fy.data()),
+        fz(p.fz.data()),
+        tx(p.tx.data()),
+        ty(p.ty.data()),
+        tz(p.tz.data()),
+        radius(p.radius.data()),
+        mass(p.mass.data()),
+        inv_mass(p.inv_mass.data()),
+        inv_inertia(p.inv_inertia.data()),
+        species(p.species.data()) {}
+};
+
 // The pair loop. One instance per step holds the raw arrays; pair() is the whole contact
 // computation of one listed pair, shared by both phases so that they give the same bits.
 template <class Normal, class Tangential, bool kRotation>
@@ -131,24 +177,7 @@ class PairLoop {
   static constexpr int kOut = kHistory ? 9 : 6;
 
   explicit PairLoop(Engine& e)
-      : x_(e.particles().x.data()),
-        y_(e.particles().y.data()),
-        z_(e.particles().z.data()),
-        vx_(e.particles().vx.data()),
-        vy_(e.particles().vy.data()),
-        vz_(e.particles().vz.data()),
-        wx_(e.particles().wx.data()),
-        wy_(e.particles().wy.data()),
-        wz_(e.particles().wz.data()),
-        rad_(e.particles().radius.data()),
-        im_(e.particles().inv_mass.data()),
-        sp_(e.particles().species.data()),
-        fx_(e.particles().fx.data()),
-        fy_(e.particles().fy.data()),
-        fz_(e.particles().fz.data()),
-        tx_(e.particles().tx.data()),
-        ty_(e.particles().ty.data()),
-        tz_(e.particles().tz.data()),
+      : g_(e.particles()),
         row_start_(e.row_start().data()),
         pair_j_(e.pair_j().data()),
         table_(&e.coefficients(0, 0)),
@@ -161,8 +190,8 @@ class PairLoop {
   // Whether listed pair (i, j) overlaps (NaN positions count as touching, so they propagate to
   // the blow-up check). Without contact a Cundall history is reset.
   bool touching(int j, int k, double xi, double yi, double zi, double ri) {
-    const double dx = x_[j] - xi, dy = y_[j] - yi, dz = z_[j] - zi;
-    const double rs = ri + rad_[j];
+    const double dx = g_.x[j] - xi, dy = g_.y[j] - yi, dz = g_.z[j] - zi;
+    const double rs = ri + g_.radius[j];
     const bool touch = !(dx * dx + dy * dy + dz * dz >= rs * rs);
     if constexpr (kHistory) {
       // Selected, not branched: the contact test is unpredictable in a dense bed.
@@ -178,20 +207,21 @@ class PairLoop {
   // vectorized loop).
   void contact(int i, int j, int k, double xi, double yi, double zi, double ri, Vec3& f, Vec3& t,
                Vec3& h) {
-    const double dx = x_[j] - xi, dy = y_[j] - yi, dz = z_[j] - zi;
-    const double rj = rad_[j];
+    const double dx = g_.x[j] - xi, dy = g_.y[j] - yi, dz = g_.z[j] - zi;
+    const double rj = g_.radius[j];
     const double d = root(dx * dx + dy * dy + dz * dz);
     const double inv_d = 1.0 / d;
     const Vec3 nrm{dx * inv_d, dy * inv_d, dz * inv_d};
-    Vec3 v_rel{vx_[j] - vx_[i], vy_[j] - vy_[i], vz_[j] - vz_[i]};
+    Vec3 v_rel{g_.vx[j] - g_.vx[i], g_.vy[j] - g_.vy[i], g_.vz[j] - g_.vz[i]};
     if constexpr (kRotation) {
-      const Vec3 w{ri * wx_[i] + rj * wx_[j], ri * wy_[i] + rj * wy_[j], ri * wz_[i] + rj * wz_[j]};
+      const Vec3 w{ri * g_.wx[i] + rj * g_.wx[j], ri * g_.wy[i] + rj * g_.wy[j],
+                   ri * g_.wz[i] + rj * g_.wz[j]};
       v_rel = v_rel - cross(w, nrm);
     }
-    const PairCoefficients& c = table_[sp_[i] * species_ + sp_[j]];
+    const PairCoefficients& c = table_[g_.species[i] * species_ + g_.species[j]];
     if constexpr (kHistory) h = {pa_.hx[k], pa_.hy[k], pa_.hz[k]};
-    contact_force<Normal, Tangential, kRotation>(nrm, ri + rj - d, v_rel, c, im_[i] + im_[j], dt_,
-                                                 kt_ratio_, &h, f, t);
+    contact_force<Normal, Tangential, kRotation>(
+        nrm, ri + rj - d, v_rel, c, g_.inv_mass[i] + g_.inv_mass[j], dt_, kt_ratio_, &h, f, t);
   }
 
   // The contacts of a chunk, all touching: touch[q] is a listed pair, its force on the first
@@ -209,7 +239,7 @@ class PairLoop {
       const int k = touch[q];
       const int i = pair_i[k], j = self.pair_j_[k];
       Vec3 f, t, h;
-      self.contact(i, j, k, self.x_[i], self.y_[i], self.z_[i], self.rad_[i], f, t, h);
+      self.contact(i, j, k, self.g_.x[i], self.g_.y[i], self.g_.z[i], self.g_.radius[i], f, t, h);
       out[0][q] = f.x;
       out[1][q] = f.y;
       out[2][q] = f.z;
@@ -243,7 +273,7 @@ class PairLoop {
     for (int k = k0; k < k1; ++k) {
       const int i = pair_i[k];
       touch[m] = k;
-      m += touching(pair_j_[k], k, x_[i], y_[i], z_[i], rad_[i]) & (k < limit[i]);
+      m += touching(pair_j_[k], k, g_.x[i], g_.y[i], g_.z[i], g_.radius[i]) & (k < limit[i]);
     }
     return m;
   }
@@ -263,7 +293,7 @@ class PairLoop {
     int m = 0;
     int c = int(c0);
     for (int i = lo; i < hi; ++i) {
-      const double xi = x_[i], yi = y_[i], zi = z_[i], ri = rad_[i];
+      const double xi = g_.x[i], yi = g_.y[i], zi = g_.z[i], ri = g_.radius[i];
       for (int k = split[i]; k < row_start_[i + 1]; ++k, ++c) {
         touch[m] = k;
         slot[m] = c;
@@ -298,18 +328,18 @@ class PairLoop {
     const int lo = blocks_.start[b], hi = blocks_.start[b + 1];
     const int* split = blocks_.row_split.data();
     for (int i = lo; i < hi; ++i) {
-      fx_[i] = fy_[i] = fz_[i] = 0.0;
-      if constexpr (kRotation) tx_[i] = ty_[i] = tz_[i] = 0.0;
+      g_.fx[i] = g_.fy[i] = g_.fz[i] = 0.0;
+      if constexpr (kRotation) g_.tx[i] = g_.ty[i] = g_.tz[i] = 0.0;
     }
     for (int q = blocks_.incoming_start[b]; q < blocks_.incoming_start[b + 1]; ++q) {
       const auto [j, c] = blocks_.incoming[std::size_t(q)];
-      fx_[j] -= pa_.fx[std::size_t(c)];
-      fy_[j] -= pa_.fy[std::size_t(c)];
-      fz_[j] -= pa_.fz[std::size_t(c)];
+      g_.fx[j] -= pa_.fx[std::size_t(c)];
+      g_.fy[j] -= pa_.fy[std::size_t(c)];
+      g_.fz[j] -= pa_.fz[std::size_t(c)];
       if constexpr (kTorque) {
-        tx_[j] += pa_.tx[std::size_t(c)];
-        ty_[j] += pa_.ty[std::size_t(c)];
-        tz_[j] += pa_.tz[std::size_t(c)];
+        g_.tx[j] += pa_.tx[std::size_t(c)];
+        g_.ty[j] += pa_.ty[std::size_t(c)];
+        g_.tz[j] += pa_.tz[std::size_t(c)];
       }
     }
     // The block's pairs as one flat range, in chunks: the touching in-block pairs are listed,
@@ -325,19 +355,19 @@ class PairLoop {
       for (int q = 0; q < m; ++q) {
         const int k = touch[q];
         const int i = pair_i[k], j = pair_j_[k];
-        fx_[i] += out[0][q];
-        fy_[i] += out[1][q];
-        fz_[i] += out[2][q];
-        fx_[j] -= out[0][q];
-        fy_[j] -= out[1][q];
-        fz_[j] -= out[2][q];
+        g_.fx[i] += out[0][q];
+        g_.fy[i] += out[1][q];
+        g_.fz[i] += out[2][q];
+        g_.fx[j] -= out[0][q];
+        g_.fy[j] -= out[1][q];
+        g_.fz[j] -= out[2][q];
         if constexpr (kTorque) {
-          tx_[i] += out[3][q];
-          ty_[i] += out[4][q];
-          tz_[i] += out[5][q];
-          tx_[j] += out[3][q];
-          ty_[j] += out[4][q];
-          tz_[j] += out[5][q];
+          g_.tx[i] += out[3][q];
+          g_.ty[i] += out[4][q];
+          g_.tz[i] += out[5][q];
+          g_.tx[j] += out[3][q];
+          g_.ty[j] += out[4][q];
+          g_.tz[j] += out[5][q];
         }
       }
     }
@@ -345,43 +375,26 @@ class PairLoop {
     int c = blocks_.cross_start[b];
     for (int i = lo; i < hi; ++i) {
       for (int k = split[i]; k < row_start_[i + 1]; ++k, ++c) {
-        fx_[i] += pa_.fx[std::size_t(c)];
-        fy_[i] += pa_.fy[std::size_t(c)];
-        fz_[i] += pa_.fz[std::size_t(c)];
+        g_.fx[i] += pa_.fx[std::size_t(c)];
+        g_.fy[i] += pa_.fy[std::size_t(c)];
+        g_.fz[i] += pa_.fz[std::size_t(c)];
         if constexpr (kTorque) {
-          tx_[i] += pa_.tx[std::size_t(c)];
-          ty_[i] += pa_.ty[std::size_t(c)];
-          tz_[i] += pa_.tz[std::size_t(c)];
+          g_.tx[i] += pa_.tx[std::size_t(c)];
+          g_.ty[i] += pa_.ty[std::size_t(c)];
+          g_.tz[i] += pa_.tz[std::size_t(c)];
         }
       }
       if constexpr (kRotation) {
-        const double ri = rad_[i];
-        tx_[i] *= ri;
-        ty_[i] *= ri;
-        tz_[i] *= ri;
+        const double ri = g_.radius[i];
+        g_.tx[i] *= ri;
+        g_.ty[i] *= ri;
+        g_.tz[i] *= ri;
       }
     }
   }
 
  private:
-  const double* __restrict x_;
-  const double* __restrict y_;
-  const double* __restrict z_;
-  const double* __restrict vx_;
-  const double* __restrict vy_;
-  const double* __restrict vz_;
-  const double* __restrict wx_;
-  const double* __restrict wy_;
-  const double* __restrict wz_;
-  const double* __restrict rad_;
-  const double* __restrict im_;
-  const int* __restrict sp_;
-  double* __restrict fx_;
-  double* __restrict fy_;
-  double* __restrict fz_;
-  double* __restrict tx_;
-  double* __restrict ty_;
-  double* __restrict tz_;
+  GrainArrays g_;
   const int* __restrict row_start_;
   const int* __restrict pair_j_;
   const PairCoefficients* __restrict table_;
@@ -578,53 +591,12 @@ void Engine::run(std::int64_t steps) {
   for (std::int64_t s = 0; s < steps; ++s) step();
 }
 
-// The integrator loops stream every grain array once; raw restrict pointers and the rotation
-// switch as a template parameter let them vectorize (through the vectors' references, the
-// compiler must assume that a store moves the arrays).
+// The integrator loops stream every grain array once; through GrainArrays and with the rotation
+// switch as a template parameter they vectorize.
 namespace {
-struct KickArrays {
-  double* __restrict x;
-  double* __restrict y;
-  double* __restrict z;
-  double* __restrict vx;
-  double* __restrict vy;
-  double* __restrict vz;
-  double* __restrict wx;
-  double* __restrict wy;
-  double* __restrict wz;
-  double* __restrict fx;
-  double* __restrict fy;
-  double* __restrict fz;
-  const double* __restrict tx;
-  const double* __restrict ty;
-  const double* __restrict tz;
-  const double* __restrict mass;
-  const double* __restrict inv_mass;
-  const double* __restrict inv_inertia;
-  explicit KickArrays(Particles& p)
-      : x(p.x.data()),
-        y(p.y.data()),
-        z(p.z.data()),
-        vx(p.vx.data()),
-        vy(p.vy.data()),
-        vz(p.vz.data()),
-        wx(p.wx.data()),
-        wy(p.wy.data()),
-        wz(p.wz.data()),
-        fx(p.fx.data()),
-        fy(p.fy.data()),
-        fz(p.fz.data()),
-        tx(p.tx.data()),
-        ty(p.ty.data()),
-        tz(p.tz.data()),
-        mass(p.mass.data()),
-        inv_mass(p.inv_mass.data()),
-        inv_inertia(p.inv_inertia.data()) {}
-};
-
 // v += h · F/m, ω += h · T/I (rotation) for grains [lo, hi).
 template <bool kRotation>
-inline void half_kick(const KickArrays& a, int lo, int hi, double h) {
+inline void half_kick(const GrainArrays& a, int lo, int hi, double h) {
   for (int i = lo; i < hi; ++i) {
     const double s = h * a.inv_mass[i];
     a.vx[i] += s * a.fx[i];
@@ -655,7 +627,7 @@ void Engine::kick_drift_with() {
   const int n = int(p_.size());
   const double h = 0.5 * options_.dt_s;
   const double dt = options_.dt_s;
-  const KickArrays a(p_);
+  const GrainArrays a(p_);
   const double* __restrict x0 = x0_.data();
   const double* __restrict y0 = y0_.data();
   const double* __restrict z0 = z0_.data();
@@ -697,7 +669,7 @@ void Engine::kick_range(int lo, int hi) {
 // gravity F is untouched.
 template <bool kGravity, bool kRotation>
 void Engine::kick_with(int lo, int hi) {
-  const KickArrays a(p_);
+  const GrainArrays a(p_);
   if constexpr (kGravity) {
     const auto& g = scene_.gravity->acceleration_m_s2;
     const double gx = g[0], gy = g[1], gz = g[2];
