@@ -119,10 +119,10 @@ BodyBox rod_box(const Scene& scene, const IntruderSettings& rod, double surface_
   return b;
 }
 
-// Grain–box contacts of a set of boxes; the grain forces are added, the body forces and torques
-// (about each box centre) returned. Serial over grains, so the body sums have a fixed order.
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// Grain–box contacts of a set of boxes; the grain forces are added, the body forces and torques
+// (about each box centre) returned. Serial over grains, so the body sums have a fixed order.
 template <class Normal, class Tangential, bool kRotation>
 void body_contacts(Engine& e, const std::vector<BodyBox>& boxes, std::vector<Vec3>& force,
                    std::vector<Vec3>& torque) {
