@@ -145,6 +145,9 @@ class Engine {
   const Blocks& blocks() const { return *blocks_; }
   const std::vector<int>& row_start() const { return row_start_; }
   const std::vector<int>& pair_j() const { return pair_j_; }
+  // Called by the pair kernel for each block once its pair forces are complete (inside the
+  // force region when threads > 1): the fused wall effects, then the fused closing kick.
+  void finish_block(int lo, int hi);
 
  private:
   void build_neighbours();
@@ -159,13 +162,6 @@ class Engine {
   void kick_with(int lo, int hi);
   static std::pair<int, int> thread_range(int n);
   void plan_force_region();
-
- public:
-  // Called by the pair kernel for each block once its pair forces are complete (inside the
-  // force region when threads > 1): the fused wall effects, then the fused closing kick.
-  void finish_block(int lo, int hi);
-
- private:
   void check_safety();
 
   Scene scene_;
