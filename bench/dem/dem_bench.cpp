@@ -68,17 +68,21 @@ double process_cpu_s() {
 
 enum Variant { kFull, kCundall, kNoRotation, kNoFriction };
 
-void BM_Step(benchmark::State& state) {
+// The bench engine for a contact-model variant on the settled bed.
+Engine settled_engine(Variant variant, int threads = 1) {
   Scene s = bench_scene();
-  const auto variant = Variant(state.range(1));
   if (variant == kCundall) s.contact.tangential = TangentialModel::cundall;
   if (variant == kNoRotation) s.contact.rotation = false;
   if (variant == kNoFriction) s.contact.tangential = TangentialModel::none;
   EngineOptions options;
   options.dt_s = scene_time_step(s);
   options.skin_m = scene_skin(s);
-  options.threads = int(state.range(0));
-  Engine engine(s, settled_bed(), options);
+  options.threads = threads;
+  return Engine(s, settled_bed(), options);
+}
+
+void BM_Step(benchmark::State& state) {
+  Engine engine = settled_engine(Variant(state.range(1)), int(state.range(0)));
   engine.run(50);  // lists built, history filled
   const std::int64_t builds = engine.neighbour_builds();
   // Both clocks around the whole loop: the process CPU time (all threads, so "per CPU-second"
@@ -116,18 +120,6 @@ BENCHMARK(BM_Step)
 // of a kernel variant (pair kernel + walls + gravity), and each assembled effect alone. Removing
 // an effect from the scene instead changes the state (no walls: the bed spreads), so the effects
 // are timed in place. Pair kernel = forces − walls − gravity; integrator = BM_Step − forces.
-Engine settled_engine(Variant variant) {
-  Scene s = bench_scene();
-  if (variant == kCundall) s.contact.tangential = TangentialModel::cundall;
-  if (variant == kNoRotation) s.contact.rotation = false;
-  if (variant == kNoFriction) s.contact.tangential = TangentialModel::none;
-  EngineOptions options;
-  options.dt_s = scene_time_step(s);
-  options.skin_m = scene_skin(s);
-  options.threads = 1;
-  return Engine(s, settled_bed(), options);
-}
-
 void BM_Forces(benchmark::State& state) {
   Engine engine = settled_engine(Variant(state.range(0)));
   engine.run(50);
