@@ -94,26 +94,50 @@ report::Figure onset_time_figure(const neuromech::WaveSpeeds& speeds) {
   return figure;
 }
 
+// Sign conventions are stored with the ASCII names of their symbols (core/field.hpp); figures
+// set the symbol.
+std::string with_symbols(std::string text) {
+  for (auto [name, symbol] : {std::pair{"kappa", "κ"}, std::pair{"tau", "τ"}}) {
+    if (text.rfind(name, 0) == 0) text = symbol + text.substr(std::string(name).size());
+  }
+  return text;
+}
+
+// EMG recorded in volts or millivolts is drawn in µV: surface and fine-wire EMG spans tens to
+// hundreds of µV, and "0.00015" tick labels are unreadable.
+struct EmgScale {
+  double factor = 1.0;
+  std::string units;
+};
+EmgScale emg_display_scale(const std::string& units) {
+  if (units == "V") return {1e6, "µV"};
+  if (units == "mV") return {1e3, "µV"};
+  return {1.0, units};
+}
+
 // One panel per electrode: the raw EMG (min/max decimated), its bursts shaded, κ at the electrode.
 report::Figure emg_bursts_figure(const TrialAnalysis& a) {
   report::Figure figure;
   figure.name = "emg_bursts_curvature";
+  figure.caption = "grey: EMG; red: curvature at the electrode; shaded: detected bursts; " +
+                   with_symbols(core::kCurvatureSign);
   const auto& emg = *a.in.emg;
+  const EmgScale scale = emg_display_scale(emg.units);
   for (const auto& e : a.electrodes) {
     report::Panel panel;
     panel.title = fmt::format("{} at {:.2f} SVL ({} side)", e.name, e.s_svl, side_name(e.side));
     panel.x_label = "time (s)";
-    panel.y_label = fmt::format("EMG ({})", emg.units);
-    panel.y2_label = "curvature kappa (1/m)";
+    panel.y_label = fmt::format("EMG ({})", scale.units);
+    panel.y2_label = "κ (1/m)";
     auto trace = series("", report::SeriesStyle::lines, "#555555");
     trace.line_width = 0.6;
     report::append_min_max(
         trace, emg.sample_count(), 2000, [&](int i) { return emg.time_offset_s + i / emg.fs_hz; },
-        [&](int i) { return emg.samples(e.channel, i); });
+        [&](int i) { return scale.factor * emg.samples(e.channel, i); });
     panel.series.push_back(trace);
     try {
       const auto column = neuromech::field_at_position(*a.curvature, e.s_m);
-      auto k = series("kappa at the electrode", report::SeriesStyle::lines, "#c0392b");
+      auto k = series("κ at the electrode", report::SeriesStyle::lines, "#c0392b");
       k.second_axis = true;
       k.x = a.curvature->times_s;
       k.y = column;
@@ -124,7 +148,6 @@ report::Figure emg_bursts_figure(const TrialAnalysis& a) {
     for (const auto& b : a.bursts) {
       if (b.channel == e.channel) panel.shades.push_back({b.onset_s, b.offset_s, "#f4c7a1"});
     }
-    panel.notes.push_back("shaded: detected bursts; " + std::string(core::kCurvatureSign));
     panel.key = false;
     figure.panels.push_back(panel);
   }
@@ -137,11 +160,11 @@ report::Figure sweep_figure(const TrialAnalysis& a) {
   report::Figure figure;
   figure.name = "eta_speed_vs_a_over_lambda";
   report::Panel eta_panel, speed_panel;
-  eta_panel.title = "Wave efficiency eta (RFT) and this trial";
-  eta_panel.x_label = "A / lambda";
-  eta_panel.y_label = "eta = v_x / v_w";
+  eta_panel.title = "Wave efficiency η (RFT) and this trial";
+  eta_panel.x_label = "A / λ";
+  eta_panel.y_label = "η = v_x / v_w";
   speed_panel.title = "Forward speed (RFT) and this trial";
-  speed_panel.x_label = "A / lambda";
+  speed_panel.x_label = "A / λ";
   speed_panel.y_label = "speed (body lengths per cycle)";
   auto eta_curve = series("RFT", report::SeriesStyle::linespoints, "#c0392b");
   auto speed_curve = series("RFT", report::SeriesStyle::linespoints, "#c0392b");
@@ -170,6 +193,7 @@ report::Figure heatmap_figure(std::string name, const core::Field& field, report
   report::Figure figure;
   figure.name = std::move(name);
   labels.field = &field;
+  labels.sign_note = with_symbols(field.sign_convention);
   figure.heatmap = labels;
   return figure;
 }
@@ -202,14 +226,14 @@ std::vector<report::FigureFiles> render_analysis_figures(const TrialAnalysis& a,
          "lateral displacement (mm), + to the animal's left"}));
   }
   if (a.curvature) {
-    render(heatmap_figure(
-        "curvature_space_time", *a.curvature,
-        {nullptr, "Curvature kappa(s,t)", "time (s)", "s from snout (mm)", "kappa (1/m)"}));
+    render(
+        heatmap_figure("curvature_space_time", *a.curvature,
+                       {nullptr, "Curvature κ(s,t)", "time (s)", "s from snout (mm)", "κ (1/m)"}));
   }
   if (a.propulsion) {
     render(heatmap_figure("torque_space_time", a.propulsion->torque,
-                          {nullptr, "RFT internal torque tau(s,t), one cycle",
-                           "time in the model cycle (s)", "s from snout (mm)", "tau (N m)"}));
+                          {nullptr, "RFT internal torque τ(s,t), one cycle",
+                           "time in the model cycle (s)", "s from snout (mm)", "τ (N m)"}));
   }
   if (a.sweep) render(sweep_figure(a));
   return rendered;

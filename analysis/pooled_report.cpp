@@ -134,7 +134,8 @@ void write_pooled_report(const std::vector<AnalysisOutcome>& trials,
     pooled_series.x.push_back(p.s_svl);
     pooled_series.y.push_back(p.mean);
     pooled_series.y_error.push_back(std::isfinite(p.sd_across_animals) ? p.sd_across_animals : 0.0);
-    pooled_series.labels.push_back(fmt::format("{} animals", p.n_animals));
+    pooled_series.labels.push_back(
+        fmt::format("{} animal{}", p.n_animals, p.n_animals == 1 ? "" : "s"));
   }
   report::write_csv(staging / "tables/pooled_phase_lag.csv", lag_csv);
   lag_section.tables.push_back(lag_table);
@@ -171,15 +172,15 @@ void write_pooled_report(const std::vector<AnalysisOutcome>& trials,
                            "Normalized burst intensity versus depth");
   figure_list.emplace_back(
       relation_figure(
-          "speed_vs_frequency", "Forward speed versus frequency (slope = eta)",
-          "undulation frequency f (Hz)", "forward speed v_x / lambda (wavelengths per s)", trials,
+          "speed_vs_frequency", "Forward speed versus frequency (slope = η)",
+          "undulation frequency f (Hz)", "forward speed v_x / λ (wavelengths per s)", trials,
           [](const AnalysisOutcome& t) { return t.f_hz; },
           [](const AnalysisOutcome& t) -> std::optional<double> {
             if (!t.v_x_m_s || !t.lambda_m) return std::nullopt;
             return *t.v_x_m_s / *t.lambda_m;
           },
           speed_text, fits),
-      "Forward speed (in wavelengths per second) versus frequency: the slope is eta");
+      "Forward speed (in wavelengths per second) versus frequency: the slope is η");
   for (const auto& [figure, caption] : figure_list) {
     const auto files = report::render_figure(figures, figure, config.figures);
     report::HtmlFigure entry{files.rendered ? "figures/" + figure.name + ".png" : "",
@@ -195,11 +196,10 @@ void write_pooled_report(const std::vector<AnalysisOutcome>& trials,
 
   report::HtmlSection trial_section;
   trial_section.title = "Trials";
-  report::HtmlTable trial_table{
-      "Per-trial results",
-      {"trial", "animal", "f (Hz)", "eta", "v_EMG / v_curvature", "report"},
-      {},
-      "tables/trials.csv"};
+  report::HtmlTable trial_table{"Per-trial results",
+                                {"trial", "animal", "f (Hz)", "η", "v_EMG / v_curvature", "report"},
+                                {},
+                                "tables/trials.csv"};
   report::CsvTable trial_csv{{"trial", "animal", "f_hz", "eta", "v_x_m_s", "depth_m",
                               "mean_normalized_intensity", "v_emg_over_v_curvature"},
                              {}};

@@ -28,10 +28,13 @@ void AnalysisSteps::track_markers() {
   if (!a.in.tracks && a.in.xray) {
     fs::path video = a.in.xray->source_path;
     if (video.is_relative()) video = a.trial.parent_path() / video;
-    if (a.in.xray->source_path.empty() || !fs::exists(video)) {
-      skip("tracking: the trial has no /tracking/markers and its video (" +
-           (a.in.xray->source_path.empty() ? std::string("none named") : video.string()) +
-           ") is absent");
+    if (a.in.xray->source_path.empty()) {
+      skip("tracking: the trial has no /tracking/markers and names no video");
+    } else if (!fs::exists(video)) {
+      // A trial that names its video expects kinematics: without them it would enter a pooled
+      // report as EMG only, so a moved or missing video fails the trial with its reason.
+      throw core::InputError(a.source, "/xray@source_path", video.string(),
+                             "an existing video file (the trial has no /tracking/markers)");
     } else if (!(a.in.xray->fps > 0) || !(a.in.xray->px_per_m > 0)) {
       skip("tracking: /xray lacks fps or px_per_m");
     } else {

@@ -86,19 +86,73 @@ bool has_points(const Series& series) {
   return false;
 }
 
+// A round tick step (1, 2 or 5 × 10^k) giving at most `most` intervals over `extent`.
+double tick_step(double extent, int most) {
+  const double raw = extent / most;
+  const double decade = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0, 10.0}) {
+    if (m * decade >= raw) return m * decade;
+  }
+  return 10.0 * decade;
+}
+
+// The y extent of the series on one axis, error bars included; nullopt when none is finite.
+std::optional<std::pair<double, double>> y_extent(const Panel& panel, bool second_axis) {
+  double low = INFINITY, high = -INFINITY;
+  for (const auto& s : panel.series) {
+    if (s.second_axis != second_axis) continue;
+    for (std::size_t i = 0; i < s.y.size(); ++i) {
+      const double e = i < s.y_error.size() && std::isfinite(s.y_error[i]) ? s.y_error[i] : 0.0;
+      if (!std::isfinite(s.y[i])) continue;
+      low = std::min(low, s.y[i] - e);
+      high = std::max(high, s.y[i] + e);
+    }
+  }
+  if (!(high > low)) return std::nullopt;
+  return std::make_pair(low, high);
+}
+
+// Ticks a reader can read on a short stacked panel: at most `most` intervals (gnuplot's own
+// choice gives 8-10 overlapping labels on a 200-px axis).
+void readable_ticks(std::ostringstream& gp, const char* axis, const Panel& panel, bool second,
+                    int most) {
+  const auto range = !second && panel.y_range ? panel.y_range : y_extent(panel, second);
+  if (!range || (!second && panel.log_y)) return;
+  gp << "  set " << axis << " " << number(tick_step(range->second - range->first, most)) << "\n";
+}
+
 void panel_script(std::ostringstream& gp, const Panel& panel, const std::string& data_file,
-                  Blocks& blocks) {
+                  Blocks& blocks, int panel_count) {
   gp << "  reset\n";
   gp << "  set grid lc rgb '#dddddd'\n";
   gp << "  set title " << quoted(panel.title) << "\n";
   gp << "  set xlabel " << quoted(panel.x_label) << "\n";
   gp << "  set ylabel " << quoted(panel.y_label) << "\n";
-  gp << (panel.key ? "  set key top right box opaque\n" : "  unset key\n");
+  // Below the axes, so that no legend covers a point; autoscaled axes get a margin, so that no
+  // point sits on the frame and no point label is cut at the edge.
+  // gnuplot 5.4 leaves too little bottom margin for a legend below the axes and draws it over the
+  // x label: the margin is set for the label and the legend's rows (at most two entries a row).
+  const auto entries = std::count_if(panel.series.begin(), panel.series.end(),
+                                     [](const Series& s) { return !s.title.empty(); });
+  if (panel.key && entries > 0) {
+    gp << "  set key outside below center horizontal maxcols 2 box\n  set bmargin "
+       << 3 + 2 * ((entries + 1) / 2) << "\n";
+  } else {
+    gp << "  unset key\n";
+  }
+  const bool marks = std::any_of(panel.series.begin(), panel.series.end(), [](const Series& s) {
+    return s.style != SeriesStyle::lines && s.style != SeriesStyle::filled_steps;
+  });
+  if (marks) gp << "  set offsets graph 0.06, graph 0.06, graph 0.05, graph 0.05\n";
   const bool second = std::any_of(panel.series.begin(), panel.series.end(),
                                   [](const Series& s) { return s.second_axis; });
+  const int most_intervals = panel_count > 2 ? 4 : 8;
   if (second) {
-    gp << "  set y2label " << quoted(panel.y2_label) << "\n  set ytics nomirror\n  set y2tics\n";
+    gp << "  set y2label " << quoted(panel.y2_label) << "\n";
+    readable_ticks(gp, "y2tics", panel, true, most_intervals);
   }
+  if (second || panel_count > 2) readable_ticks(gp, "ytics", panel, false, most_intervals);
+  if (second) gp << "  set ytics nomirror\n";
   if (panel.log_x) gp << "  set logscale x\n  set format x '%g'\n";
   if (panel.log_y) gp << "  set logscale y\n  set format y '%g'\n";
   if (panel.x_range) {
@@ -191,9 +245,9 @@ void heatmap_script(std::ostringstream& gp, const Heatmap& map, const std::strin
   } else {
     gp << "  set palette rgbformulae 33,13,10\n";
   }
-  if (!field.sign_convention.empty()) {
-    gp << "  set label 1 " << quoted(field.sign_convention)
-       << " at screen 0.02, screen 0.02 font ',8'\n";
+  const std::string& sign = map.sign_note.empty() ? field.sign_convention : map.sign_note;
+  if (!sign.empty()) {
+    gp << "  set label 1 " << quoted(sign) << " at screen 0.02, screen 0.02 font ',8'\n";
   }
   gp << "  splot " << quoted(data_file) << " using 1:2:3 with pm3d notitle\n";
 }
@@ -211,14 +265,23 @@ std::string gnuplot_script(const Figure& figure, const RenderOptions& options) {
   if (figure.heatmap) {
     heatmap_script(body, *figure.heatmap, data_file);
   } else {
-    if (panels > 1) body << "  set multiplot layout " << panels << ",1\n";
-    for (const auto& panel : figure.panels) panel_script(body, panel, data_file, blocks);
-    if (panels > 1) body << "  unset multiplot\n";
+    // A caption is the multiplot's title, which gnuplot keeps clear of the panels.
+    const bool multiplot = panels > 1 || !figure.caption.empty();
+    if (multiplot) {
+      body << "  set multiplot layout " << panels << ",1";
+      if (!figure.caption.empty()) body << " title " << quoted(figure.caption) << " font ',9'";
+      body << "\n";
+    }
+    for (const auto& panel : figure.panels) {
+      panel_script(body, panel, data_file, blocks, panels);
+    }
+    if (multiplot) body << "  unset multiplot\n";
   }
   std::ostringstream gp;
   gp << "# " << figure.name << ": written by scincus. Edit and rerun from this folder:\n"
      << "#   gnuplot " << figure.name << ".gp\n"
-     << "# Data: " << data_file << " (one block per series, select with 'index').\n";
+     << "# Data: " << data_file << " (one block per series, select with 'index').\n"
+     << "set encoding utf8\n";
   std::vector<std::pair<std::string, std::string>> outputs;
   if (options.png) {
     outputs.emplace_back(fmt::format("pngcairo size {},{} noenhanced font {}", figure.width_px,
@@ -247,7 +310,7 @@ std::string figure_data(const Figure& figure) {
   // Same block order as the script: replay the panels.
   Blocks blocks;
   std::ostringstream ignored;
-  for (const auto& panel : figure.panels) panel_script(ignored, panel, "", blocks);
+  for (const auto& panel : figure.panels) panel_script(ignored, panel, "", blocks, 1);
   return blocks.data.str();
 }
 }  // namespace

@@ -38,8 +38,8 @@ struct Panel {
   std::vector<Series> series;
   std::vector<Shade> shades;
   std::optional<std::pair<double, double>> x_range, y_range;
-  std::vector<std::string> notes;  // lines of small text in the panel's corner
-  bool key = true;
+  std::vector<std::string> notes;     // lines of small text in the panel's corner
+  bool key = true;                    // the legend, drawn below the axes (never on the data)
   bool log_x = false, log_y = false;  // logarithmic axes (non-positive values are not drawn)
 };
 
@@ -49,11 +49,13 @@ struct Heatmap {
   std::string title, x_label = "time (s)", y_label = "arc length s from snout (mm)", cb_label;
   double position_scale = 1e3;  // m → mm on the y axis
   bool symmetric = true;        // colour range ±max|value| with a diverging palette
+  std::string sign_note = "";   // text under the map; empty: the field's sign convention
 };
 
 struct Figure {
   std::string name;                // file stem: letters, digits, '_' and '-'
   std::vector<Panel> panels;       // stacked vertically (multiplot) when more than one
+  std::string caption;             // one line of small text above the panels (conventions)
   std::optional<Heatmap> heatmap;  // instead of panels
   int width_px = 900;
   int height_px = 560;  // per panel for stacked panels (capped)

@@ -245,6 +245,50 @@ TEST_F(AnalyzeEndToEnd, BatchFinishesTheGoodTrialsWhenOneIsCorrupted) {
   EXPECT_TRUE(std::filesystem::exists(work / "out" / "pooled" / "index.html"));
 }
 
+TEST_F(AnalyzeEndToEnd, BatchFailsATrialWhoseVideoIsMissingWithItsReason) {
+  TempDir work;
+  std::filesystem::create_directories(work / "in");
+  std::filesystem::copy_file(report() / "results.h5", work / "in" / "a.h5");
+  // The synthetic trial names its video relative to its folder and holds no marker tracks: moved
+  // without the video, it has no kinematics and must not enter the pool as EMG only.
+  std::filesystem::copy_file(trial(), work / "in" / "moved.h5");
+  const auto result = run_scincus("batch " + testing::quoted(work / "in") + " --config " +
+                                  testing::quoted(config()) + " --out " +
+                                  testing::quoted(work / "out") + " --json");
+  EXPECT_NE(result.exit_code, 0);
+  EXPECT_NE(result.err.find("moved.h5"), std::string::npos) << result.err;
+  EXPECT_NE(result.err.find("/xray@source_path"), std::string::npos) << result.err;
+  EXPECT_FALSE(std::filesystem::exists(work / "out" / "moved"));
+  const auto json = nlohmann::json::parse(result.out);
+  ASSERT_EQ(json["failed"].size(), 1u) << result.out;
+  EXPECT_NE(json["failed"][0]["trial"].get<std::string>().find("moved.h5"), std::string::npos);
+  EXPECT_EQ(json["trials"].size(), 1u);
+  // One animal in the pool: its point label is singular.
+  const std::string pooled =
+      testing::read_file(work / "out" / "pooled" / "figures" / "pooled_phase_lag.gp");
+  EXPECT_NE(pooled.find("\"1 animal\""), std::string::npos);
+  EXPECT_EQ(pooled.find("1 animals"), std::string::npos);
+}
+
+// The report's figures as a lab would publish them (read from the scripts the renderings come
+// from): EMG in µV, symbols for κ, legends below the axes, conventions in a caption, not on data.
+TEST_F(AnalyzeEndToEnd, FiguresUseMicrovoltsSymbolsAndKeepTextOffTheData) {
+  const std::string emg = testing::read_file(report() / "figures" / "emg_bursts_curvature.gp");
+  EXPECT_NE(emg.find("EMG (µV)"), std::string::npos);
+  EXPECT_NE(emg.find("κ (1/m)"), std::string::npos);
+  EXPECT_EQ(emg.find("kappa"), std::string::npos);
+  EXPECT_NE(emg.find("set multiplot layout"), std::string::npos);
+  EXPECT_NE(emg.find("title \"grey: EMG"), std::string::npos);
+  EXPECT_EQ(emg.find("graph 0.95"), std::string::npos) << "a note inside a panel";
+  EXPECT_NE(emg.find("set ytics "), std::string::npos);
+  EXPECT_NE(emg.find("set y2tics "), std::string::npos);
+  const std::string lag = testing::read_file(report() / "figures" / "phase_lag_vs_position.gp");
+  EXPECT_NE(lag.find("set key outside below"), std::string::npos);
+  EXPECT_EQ(lag.find("set key top"), std::string::npos);
+  const std::string kappa = testing::read_file(report() / "figures" / "curvature_space_time.gp");
+  EXPECT_NE(kappa.find("κ > 0"), std::string::npos);
+}
+
 TEST_F(AnalyzeEndToEnd, PooledSpeedVersusFrequencyHasEtaAsItsSlope) {
   // Constructed ground truth: the shared analysis's marker tracks replayed at 0.8, 1 and 1.25
   // times their frame rate are the same body wave at f scaled by that factor with λ unchanged, so

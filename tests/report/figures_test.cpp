@@ -112,6 +112,38 @@ TEST(Figures, HeatmapOfAField) {
   EXPECT_GT(svg_elements(files.svg), 100);
 }
 
+// Stacked panels about 200 px high: at most 4 tick intervals (the test computes the round step
+// for each data range by hand), the legend below the axes, the caption as the multiplot's title.
+TEST(Figures, StackedPanelsGetFewRoundTicksAndACaptionOffTheData) {
+  Figure figure;
+  figure.name = "stacked_ticks";
+  figure.caption = "shaded: detected bursts";
+  for (double amplitude : {170.0, 0.00018, 3.0}) {
+    Panel panel;
+    Series trace;
+    Series second;
+    second.second_axis = true;
+    for (int i = 0; i <= 100; ++i) {
+      trace.x.push_back(0.01 * i);
+      trace.y.push_back(amplitude * std::sin(0.3 * i));
+      second.x.push_back(0.01 * i);
+      second.y.push_back(40.0 * std::cos(0.3 * i));
+    }
+    panel.series = {trace, second};
+    figure.panels.push_back(panel);
+  }
+  const std::string script = gnuplot_script(figure, {});
+  // 2 × 170 / 4 = 85 → 100; 2 × 0.00018 / 4 = 9e-5 → 1e-4; 6 / 4 = 1.5 → 2; y2: 80 / 4 → 20.
+  EXPECT_NE(script.find("set ytics 100\n"), std::string::npos) << script;
+  EXPECT_NE(script.find("set ytics 0.0001\n"), std::string::npos) << script;
+  EXPECT_NE(script.find("set ytics 2\n"), std::string::npos) << script;
+  EXPECT_NE(script.find("set y2tics 20\n"), std::string::npos) << script;
+  EXPECT_NE(script.find("set multiplot layout 3,1 title \"shaded: detected bursts\""),
+            std::string::npos);
+  EXPECT_NE(script.find("set key outside below"), std::string::npos);
+  EXPECT_NE(script.find("set encoding utf8"), std::string::npos);
+}
+
 TEST(Figures, MissingGnuplotIsReportedNotThrown) {
   scincus::testing::TempDir dir;
   Figure figure;
