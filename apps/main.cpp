@@ -1,6 +1,9 @@
 // The scincus command line: parsing and wiring only. Each subcommand lives in its own file.
+#include <algorithm>
 #include <iostream>
 #include <new>
+#include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -26,6 +29,68 @@ void record_given_flags(const CLI::App& app) {
   for (const CLI::App* sub : app.get_subcommands()) record_given_flags(*sub);
 }
 
+// Edit distance, for "did you mean" (subcommand names are short).
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+// CLI11 answers a word that is no subcommand with "A subcommand is required" (or, where the
+// subcommand is optional, "The following argument was not expected"), naming neither the word nor
+// the choices. This names both: the first word left unparsed at the deepest subcommand chosen,
+// that subcommand's valid subcommands, and the closest one. Empty when the error is another.
+std::string subcommand_message(CLI::App& app, const CLI::ParseError& error) {
+  const bool required =
+      std::string(error.what()).find("subcommand is required") != std::string::npos;
+  const bool extra = dynamic_cast<const CLI::ExtrasError*>(&error) != nullptr;
+  if (!required && !extra) return {};
+  CLI::App* level = &app;
+  std::string path = "scincus";
+  for (auto chosen = level->get_subcommands(); !chosen.empty(); chosen = level->get_subcommands()) {
+    level = chosen.front();
+    path += " " + level->get_name();
+  }
+  std::vector<std::string> names;
+  for (const CLI::App* sub : level->get_subcommands([](CLI::App*) { return true; })) {
+    if (!sub->get_group().empty()) names.push_back(sub->get_name());
+  }
+  if (names.empty()) return {};
+  std::string word;
+  for (const CLI::App* at = level; at != nullptr && word.empty(); at = at->get_parent()) {
+    for (const std::string& argument : at->remaining()) {
+      if (!argument.empty() && argument[0] != '-') {
+        word = argument;
+        break;
+      }
+    }
+  }
+  std::string list;
+  for (const auto& name : names) list += (list.empty() ? "" : ", ") + name;
+  if (word.empty()) {
+    if (!required) return {};
+    return "command line: " + path + " needs a subcommand, one of: " + list;
+  }
+  std::string closest;
+  std::size_t best = 3;  // suggest only a near miss
+  for (const auto& name : names) {
+    const std::size_t d = edit_distance(word, name);
+    if (d < best) best = d, closest = name;
+  }
+  return "command line: '" + word + "' is not a subcommand of " + path +
+         "; expected one of: " + list +
+         (closest.empty() ? std::string() : " (did you mean " + closest + "?)");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -34,7 +99,8 @@ int main(int argc, char** argv) {
   core::install_interrupt_cleanup();
 
   CLI::App app{
-      "scincus: neuromechanics of sand-swimming. Turns x-ray video and EMG of an undulating animal\n"
+      "scincus: neuromechanics of sand-swimming. Turns x-ray video and EMG of an undulating "
+      "animal\n"
       "into kinematics, muscle bursts and mechanical predictions, and compares their timing."};
   app.set_version_flag("--version", std::string("scincus ") + core::kVersion);
   app.require_subcommand(1);
@@ -77,6 +143,10 @@ int main(int argc, char** argv) {
   } catch (const CLI::RuntimeError& error) {
     return error.get_exit_code();  // a command's own status (batch: some trials failed)
   } catch (const CLI::ParseError& error) {
+    if (const std::string message = subcommand_message(app, error); !message.empty()) {
+      std::cerr << "scincus: error: " << message << "\n";
+      return 2;
+    }
     const int code = app.exit(error);
     return code == 0 ? 0 : 2;
   } catch (const core::InputError& error) {
