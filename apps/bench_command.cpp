@@ -14,6 +14,7 @@
 #include "apps/cli_support.hpp"
 #include "apps/commands.hpp"
 #include "core/accuracy.hpp"
+#include "core/atomic_directory.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "core/version.hpp"
@@ -42,8 +43,8 @@ std::string utc_date() {
 }
 
 void run_bench_accuracy(const BenchAccuracyArguments& args) {
-  if (std::filesystem::exists(args.out) && !std::filesystem::is_directory(args.out))
-    throw core::InputError("", "--out", args.out, "a folder (it is a file)");
+  // The output-folder rule is checked before any sweep runs (a folder of the user's is refused).
+  core::AtomicDirectory folder(args.out);
   using Sweep = std::function<core::AccuracySweep(bool)>;
   const std::vector<std::pair<std::string, Sweep>> sweeps = {
       {"tracking: marker localization", tracking::localization_accuracy_sweep},
@@ -91,7 +92,7 @@ void run_bench_accuracy(const BenchAccuracyArguments& args) {
                        {"cost_label", page.sweeps.back().cost_label},
                        {"points", points}});
   }
-  report::write_accuracy_page(args.out, page);
+  report::write_accuracy_page(folder, page);
   if (args.json)
     print_json({{"page", (std::filesystem::path(args.out) / "ACCURACY.md").string()},
                 {"sweeps", summary}});

@@ -36,15 +36,10 @@ struct ImportArguments {
 };
 
 void run_export(const ExportArguments& args) {
-  const dem::Scene scene = dem::load_scene(args.scene);
-  // The grains: the prepared bed file, or the scene's bed (generated and settled by scincus, so
-  // both engines start from the same bed).
-  dem::Particles grains = dem::load_grains(scene, args.bed, args.threads);
   dem::LammpsExportOptions options;
   if (args.steps > 0) options.steps = args.steps;
-  options.scene_label = std::filesystem::path(args.scene).filename().string();
-  const dem::LammpsDeck deck = dem::make_lammps_deck(scene, std::move(grains), options);
-  dem::write_lammps_deck(args.out, deck, core::read_text_file(args.scene));
+  const dem::LammpsDeck deck =
+      dem::export_lammps_deck(args.scene, args.bed, args.out, options, args.threads);
   if (args.json) {
     nlohmann::json rods = nlohmann::json::array();
     for (const auto& r : deck.rods) rods.push_back({{"name", r.name}, {"file", r.file}});

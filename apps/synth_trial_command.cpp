@@ -10,6 +10,7 @@
 
 #include "apps/cli_support.hpp"
 #include "apps/commands.hpp"
+#include "core/atomic_directory.hpp"
 #include "core/atomic_output.hpp"
 #include "core/error.hpp"
 #include "core/phase.hpp"
@@ -52,7 +53,12 @@ void run_synth_trial(SynthTrialArguments& args) {
   if (!(args.duty > 0 && args.duty < 1)) {
     throw core::InputError("", "--duty", core::format_value(args.duty), "between 0 and 1");
   }
-  const auto plan = tracking::write_synthetic_xray(args.out, args.xray);
+  // The video, trial and truth are staged together and put in place together; args.out follows
+  // the output-folder rule (new, empty or scincus's own, never a folder of the user's).
+  tracking::validate(args.xray);
+  core::AtomicDirectory folder(args.out);
+  const std::filesystem::path staging = folder.staging();
+  const auto plan = tracking::render_synthetic_xray(staging, args.xray);
   const core::BodyWave& wave = plan.wave;
   const double duration = args.xray.frames / args.xray.fps;
   const double period = wave.period_s();
@@ -81,7 +87,7 @@ void run_synth_trial(SynthTrialArguments& args) {
   const double lag_slope_per_m = args.lag_slope_per_svl / svl_m;
   const double v_emg = neuromech::activation_wave_speed(v_curvature, lag_slope_per_m, period);
 
-  core::TrialOutput trial(std::filesystem::path(args.out) / "trial.h5", /*keep_existing=*/true);
+  core::TrialOutput trial(staging / "trial.h5", /*keep_existing=*/true);
   auto& file = trial.file();
   if (!args.no_emg) {
     emg::SynthOptions options = args.emg;
@@ -118,7 +124,7 @@ void run_synth_trial(SynthTrialArguments& args) {
   trial.commit();
 
   // truth.json gains the EMG part.
-  const auto truth_path = std::filesystem::path(args.out) / "truth.json";
+  const auto truth_path = staging / "truth.json";
   nlohmann::json truth = nlohmann::json::parse(core::read_text_file(truth_path));
   truth["generator"] = "scincus synth trial";
   if (!args.no_emg) {
@@ -135,6 +141,7 @@ void run_synth_trial(SynthTrialArguments& args) {
                     {"v_emg_m_s", v_emg},        {"v_emg_over_v_curvature", v_emg / v_curvature}};
   }
   core::write_text_file(truth_path, truth.dump(2) + "\n");
+  folder.commit();
   if (args.json) {
     print_json({{"out", args.out}, {"truth", truth}});
     return;

@@ -9,11 +9,13 @@
 
 #include <fmt/format.h>
 
+#include "core/atomic_directory.hpp"
 #include "core/atomic_output.hpp"
 #include "core/error.hpp"
 #include "core/units.hpp"
 #include "dem/bed.hpp"
 #include "dem/intruders.hpp"
+#include "dem/simulation.hpp"
 
 namespace scincus::dem {
 namespace {
@@ -396,18 +398,48 @@ LammpsDeck make_lammps_deck(const Scene& scene, Particles grains,
   return deck;
 }
 
-void write_lammps_deck(const std::filesystem::path& dir, const LammpsDeck& deck,
-                       const std::string& scene_text) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) {
-    throw core::InputError(dir.string(), "--out", dir.string(),
-                           "a folder that can be created (" + ec.message() + ")");
-  }
+namespace {
+
+// The deck's four files, written into a folder as it is (a staging folder).
+void write_deck_files(const std::filesystem::path& dir, const LammpsDeck& deck,
+                      const std::string& scene_text) {
   core::write_text_file(dir / "data.bed", deck.data);
   core::write_text_file(dir / "scene.toml", scene_text);
   core::write_text_file(dir / "scincus_lammps.toml", deck.manifest);
   core::write_text_file(dir / "in.scincus", deck.input);
+}
+
+}  // namespace
+
+void write_lammps_deck(const std::filesystem::path& dir, const LammpsDeck& deck,
+                       const std::string& scene_text,
+                       const std::vector<std::filesystem::path>& inputs) {
+  core::AtomicDirectory folder(dir, inputs);
+  write_deck_files(folder.staging(), deck, scene_text);
+  folder.commit();
+}
+
+LammpsDeck export_lammps_deck(const std::filesystem::path& scene_file,
+                              const std::filesystem::path& bed_file,
+                              const std::filesystem::path& dir, LammpsExportOptions options,
+                              int threads) {
+  const Scene scene = load_scene(scene_file);
+  // The folder is checked before the (possibly long) bed preparation: it may not be a folder of
+  // the user's, nor hold the scene or a bed file.
+  std::vector<std::filesystem::path> inputs = {scene_file};
+  if (!bed_file.empty()) inputs.push_back(bed_file);
+  if (!scene.bed.file.empty()) {
+    const std::filesystem::path named = scene.bed.file;
+    inputs.push_back(named);
+    if (named.is_relative()) inputs.push_back(scene_file.parent_path() / named);
+  }
+  core::AtomicDirectory folder(dir, inputs);
+  if (options.scene_label.empty()) options.scene_label = scene_file.filename().string();
+  const LammpsDeck deck =
+      make_lammps_deck(scene, load_grains(scene, bed_file, threads), std::move(options));
+  write_deck_files(folder.staging(), deck, core::read_text_file(scene_file));
+  folder.commit();
+  return deck;
 }
 
 }  // namespace scincus::dem

@@ -83,8 +83,19 @@ LammpsDeck make_lammps_deck(const Scene& scene, Particles grains,
                             const LammpsExportOptions& options = {});
 
 // Writes in.scincus, data.bed, scincus_lammps.toml and scene.toml (the scene's text, so that the
-// import can write a run file with the settings used) into dir (created), each atomically.
+// import can write a run file with the settings used) into dir. dir follows the output-folder rule
+// (core::AtomicDirectory): new, empty or written by scincus (a .scincus-manifest lists its files;
+// LAMMPS's own outputs there are left alone), never a folder of the user's or one holding an input.
 void write_lammps_deck(const std::filesystem::path& dir, const LammpsDeck& deck,
-                       const std::string& scene_text);
+                       const std::string& scene_text,
+                       const std::vector<std::filesystem::path>& inputs = {});
+
+// `scincus dem export-lammps`: loads the scene, checks dir (as above, the scene and bed files
+// protected) before the grains are prepared, builds the deck and writes it. An empty
+// options.scene_label becomes the scene file's name.
+LammpsDeck export_lammps_deck(const std::filesystem::path& scene_file,
+                              const std::filesystem::path& bed_file,
+                              const std::filesystem::path& dir, LammpsExportOptions options = {},
+                              int threads = 0);
 
 }  // namespace scincus::dem

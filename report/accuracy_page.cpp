@@ -115,8 +115,15 @@ std::string accuracy_markdown(const AccuracyPageInput& input) {
   return md.str();
 }
 
-void write_accuracy_page(const std::filesystem::path& folder, const AccuracyPageInput& input,
+void write_accuracy_page(const std::filesystem::path& out, const AccuracyPageInput& input,
                          const RenderOptions& figures) {
+  core::AtomicDirectory folder(out);
+  write_accuracy_page(folder, input, figures);
+}
+
+void write_accuracy_page(core::AtomicDirectory& out, const AccuracyPageInput& input,
+                         const RenderOptions& figures) {
+  const std::filesystem::path& folder = out.staging();
   std::filesystem::create_directories(folder / "figures");
   std::filesystem::create_directories(folder / "tables");
   for (const auto& group : by_module(input.sweeps)) {
@@ -132,6 +139,7 @@ void write_accuracy_page(const std::filesystem::path& folder, const AccuracyPage
     }
   }
   core::write_text_file(folder / "ACCURACY.md", accuracy_markdown(input));
+  out.commit();
 }
 
 }  // namespace scincus::report

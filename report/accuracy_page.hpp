@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/accuracy.hpp"
+#include "core/atomic_directory.hpp"
 #include "report/csv.hpp"
 #include "report/gnuplot.hpp"
 
@@ -30,8 +31,14 @@ struct AccuracyPageInput {
 // tables/accuracy_<module>_<k>.csv, relative to the page.
 std::string accuracy_markdown(const AccuracyPageInput& input);
 
-// Writes ACCURACY.md, figures/accuracy_<module>.{dat,gp,png,svg} and tables/*.csv into folder.
-// Each file is replaced atomically; other files in folder are left alone.
+// Writes ACCURACY.md, figures/accuracy_<module>.{dat,gp,png,svg} and tables/*.csv into the
+// folder's staging and commits it: the folder follows the output-folder rule (core::
+// AtomicDirectory: new, empty or written by scincus, with a .scincus-manifest listing its files;
+// only those are replaced, other files in it are left alone; a folder of the user's is refused).
+// `scincus bench accuracy` opens the folder before its sweeps run, so that a refusal comes first.
+void write_accuracy_page(core::AtomicDirectory& folder, const AccuracyPageInput& input,
+                         const RenderOptions& figures = {});
+// The same, opening the folder here.
 void write_accuracy_page(const std::filesystem::path& folder, const AccuracyPageInput& input,
                          const RenderOptions& figures = {});
 

@@ -8,6 +8,7 @@
 #include <Eigen/Dense>
 
 #include "core/error.hpp"
+#include "core/memory_budget.hpp"
 #include "core/phase.hpp"
 #include "core/units.hpp"
 #include "rft_model/effects.hpp"
@@ -282,6 +283,28 @@ void validate(const PropulsionOptions& o) {
   for (double p : o.positions_svl) {
     require(std::isfinite(p) && p >= 0.0 && p * o.svl_over_length <= 1.0, "positions-svl", p,
             "must be finite, >= 0 and on the body (s_svl * svl_over_length <= 1)");
+  }
+  require_memory(o);
+}
+
+void require_memory(const PropulsionOptions& o) {
+  // The sampled wave holds six doubles per node and phase; the requested positions add element
+  // boundaries (their torque, two fields, phases × positions); the force kernel about 30 arrays
+  // per node. A sweep solves one value at a time, so this is also a sweep's peak.
+  const double positions = double(o.positions_svl.size());
+  const double nodes = (double(o.elements) + positions + 1.0) * double(o.gauss_points);
+  const double phases = double(o.phases);
+  core::MemoryEstimate estimate;
+  estimate.add(fmt::format("body samples, {:.0f} phases × {:.0f} nodes", phases, nodes),
+               phases * nodes, 6 * 8.0);
+  estimate.add("torque at the positions", phases * (positions + 1.0), 16.0 + 2 * 8.0);
+  estimate.add("force kernel", nodes, 30 * 8.0);
+  estimate.add("recoil per phase", phases, 12 * 8.0);
+  // The setting named is the one furthest above its default (32 elements, 64 phases).
+  if (double(o.elements) / 32.0 >= phases / 64.0) {
+    estimate.require_fits("", "elements", std::to_string(o.elements));
+  } else {
+    estimate.require_fits("", "phases", std::to_string(o.phases));
   }
 }
 

@@ -50,6 +50,11 @@ struct PropulsionOptions {
   }
 };
 void validate(const PropulsionOptions& options);
+// What a solve (or one value of a sweep) holds: phases × nodes samples of the body, the torque at
+// the positions, the force kernel; estimated before any is allocated. InputError naming elements
+// or phases (whichever is further above its default), the estimate and the limit
+// (core/memory_budget.hpp, --max-memory) when it does not fit. validate() calls it.
+void require_memory(const PropulsionOptions& options);
 
 enum class Termination { converged, no_root, not_converged };
 std::string_view to_string(Termination termination);

@@ -12,8 +12,10 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "core/atomic_directory.hpp"
 #include "core/atomic_output.hpp"
 #include "core/error.hpp"
+#include "core/memory_budget.hpp"
 #include "core/settings.hpp"
 #include "core/trial_file.hpp"
 
@@ -93,6 +95,25 @@ void validate(const XraySynthOptions& o) {
   }
   if (!(o.vignetting >= 0 && o.vignetting < 0.9)) {
     bad_option("vignetting", o.vignetting, "between 0 and 0.9");
+  }
+  require_memory(o);
+}
+
+void require_memory(const XraySynthOptions& o) {
+  // Frames are rendered and written one at a time; what is held whole is per frame (the scene:
+  // up to 401 midline points with their widths, the markers) and per marker and frame (the truth
+  // matrices and truth.json's positions), plus a few float images of one frame.
+  const double frames = o.frames, markers = o.markers;
+  const double pixels = double(o.width) * double(o.height);
+  core::MemoryEstimate estimate;
+  estimate.add("frame scenes", frames, 401 * 24.0 + markers * 16.0 + 128.0);
+  estimate.add("marker truth", frames * markers, 6 * 8.0 + 160.0);
+  estimate.add("image buffers", pixels, 32.0);
+  const bool image_dominates = pixels * 32.0 >= 0.5 * estimate.total_bytes();
+  if (image_dominates) {
+    estimate.require_fits("", "--size", fmt::format("{}x{}", o.width, o.height));
+  } else {
+    estimate.require_fits("", "--frames", std::to_string(o.frames));
   }
 }
 
@@ -311,6 +332,14 @@ XraySynthesis plan_xray(const XraySynthOptions& o) {
 }
 
 XraySynthesis write_synthetic_xray(const fs::path& directory, const XraySynthOptions& options) {
+  validate(options);  // bad options are refused before the folder is looked at
+  core::AtomicDirectory folder(directory);
+  XraySynthesis plan = render_synthetic_xray(folder.staging(), options);
+  folder.commit();
+  return plan;
+}
+
+XraySynthesis render_synthetic_xray(const fs::path& directory, const XraySynthOptions& options) {
   XraySynthesis plan = plan_xray(options);
   const XrayImager imager(options);
   std::error_code ec;

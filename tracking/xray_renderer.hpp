@@ -89,8 +89,13 @@ struct XraySynthOptions {
   }
 };
 
-// Throws InputError naming the option (as its command-line flag) when a value is out of range.
+// Throws InputError naming the option (as its command-line flag) when a value is out of range, or
+// when the run would not fit in memory (require_memory).
 void validate(const XraySynthOptions& options);
+// The memory a rendering holds (per-frame scenes and truth, one frame's images), estimated before
+// any of it is allocated: InputError naming --frames (or --size when the image dominates), the
+// estimate and the limit (core/memory_budget.hpp, --max-memory) when it does not fit.
+void require_memory(const XraySynthOptions& options);
 
 // One frame's content in image pixels (after distortion).
 struct XrayScene {
@@ -141,8 +146,14 @@ struct XraySynthesis {
 XraySynthesis plan_xray(const XraySynthOptions& options);
 
 // Renders the trial and writes DIR/xray.avi (FFV1, lossless, 8-bit grey), DIR/trial.h5 (/meta,
-// /xray, /truth) and DIR/truth.json, all atomically. Returns the plan.
+// /xray, /truth) and DIR/truth.json. DIR follows the output-folder rule (core::AtomicDirectory):
+// new, empty or written by scincus (it holds a .scincus-manifest), never a folder of the user's;
+// the files are staged beside it and put in place together. Returns the plan.
 XraySynthesis write_synthetic_xray(const std::filesystem::path& directory,
                                    const XraySynthOptions& options);
+// The same files written into an existing folder as it is, with no output-folder rule: for a
+// caller that stages them in its own core::AtomicDirectory (synth trial adds EMG to them).
+XraySynthesis render_synthetic_xray(const std::filesystem::path& folder,
+                                    const XraySynthOptions& options);
 
 }  // namespace scincus::tracking

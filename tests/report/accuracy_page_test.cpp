@@ -68,6 +68,12 @@ TEST(BenchAccuracy, QuickRunWritesAPageWithAFigurePerModuleAndConvergentSweeps) 
   if (!gnuplot_available())
     GTEST_SKIP() << "gnuplot is not installed (scripts/setup.sh installs it)";
   scincus::testing::TempDir dir;
+  // A first run into a new folder; then the rerun into it replaces the page scincus wrote there
+  // (listed in its .scincus-manifest) and leaves a file the user added alone.
+  const auto first = scincus::testing::run_scincus("bench accuracy --quick --out " +
+                                                   scincus::testing::quoted(dir.path()));
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  ASSERT_TRUE(std::filesystem::exists(dir / ".scincus-manifest"));
   scincus::testing::write_file(dir / "ACCURACY.md", "earlier page\n");
   scincus::testing::write_file(dir / "other.md", "not ours\n");
   const auto result = scincus::testing::run_scincus("bench accuracy --quick --json --out " +

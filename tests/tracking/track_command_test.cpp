@@ -61,11 +61,12 @@ TEST_F(TrackCommand, SynthWritesVideoTrialAndTruth) {
   EXPECT_EQ(dims, (std::vector<std::uint64_t>{80, 6, 2}));
   EXPECT_NEAR(*trial.read_double_attribute("/truth", "f_hz"), 3.0, 0);
   EXPECT_NEAR(*trial.read_double_attribute("/truth", "eta"), 0.5, 0);
-  // No temporaries left beside the outputs.
+  // No temporaries left beside the outputs: the three files and the folder's manifest.
   int files = 0;
   for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(dir_->path()))
     ++files;
-  EXPECT_EQ(files, 3);
+  EXPECT_EQ(files, 4);
+  EXPECT_TRUE(std::filesystem::exists(dir_->path() / ".scincus-manifest"));
 }
 
 TEST_F(TrackCommand, SameSeedRendersTheSameVideo) {
