@@ -29,9 +29,7 @@ import textwrap
 
 # Cases that are known to fail until the work named in `why` lands. A known failure that starts
 # passing is reported (remove it from this list); it does not fail the run.
-KNOWN_FAILURES = {
-    "unknown subcommand": "CLI11 says 'A subcommand is required' without naming the word it got",
-}
+KNOWN_FAILURES = {}
 
 TINY_SCENE = textwrap.dedent("""\
     [container]
@@ -196,6 +194,10 @@ def add_cases(c, trial_dir):
     # --- the command line: CLI11's own errors are bad input (exit 2) -----------------------
     c.case("no subcommand", "cli", [], ["subcommand"])
     c.case("unknown subcommand", "cli", ["frobnicate"], ["frobnicate"])
+    c.case("misspelt subcommand", "cli", ["analyse", trial], ["'analyse'", "did you mean analyze?"],
+           inputs=[trial])
+    c.case("misspelt nested subcommand", "cli", ["synth", "xrya", "--out", c.path("sx")],
+           ["'xrya'", "scincus synth", "xray, emg, trial"], outputs=[c.path("sx")])
     c.case("unknown flag", "cli", ["info", trial, "--frobnicate"], ["--frobnicate"],
            inputs=[trial])
     c.case("missing required option", "cli", ["dem", "run", scene_ok], ["--out"],
@@ -258,8 +260,20 @@ def add_cases(c, trial_dir):
            ["synth", "xray", "--out", c.path("sx"), "--size", "10x10"], ["--size", "10x10"],
            outputs=[c.path("sx")])
 
+    c.case("synth xray: 2e9 frames (sizes checked before allocation)", "synth",
+           ["synth", "xray", "--out", c.path("sx"), "--frames", "2000000000"],
+           ["--frames", "2000000000", "memory", "set by --max-memory"], outputs=[c.path("sx")],
+           max_memory="1G")
+
     # --- rft -------------------------------------------------------------------------------
     c.case("rft: zero elements", "rft", ["rft", "--elements", "0"], ["--elements", "0"])
+    c.case("rft: elements x phases beyond memory", "rft",
+           ["rft", "--elements", "100000", "--gauss-points", "16", "--phases", "100000"],
+           ["--elements", "100000", "memory", "set by --max-memory"], max_memory="1G")
+    c.case("rft sweep: phases beyond memory", "rft",
+           ["rft", "sweep", "--from", "0.1", "--to", "0.3", "--steps", "3", "--phases",
+            "100000", "--elements", "20000", "--gauss-points", "16"],
+           ["--phases", "100000", "memory", "set by --max-memory"], max_memory="1G")
     c.case("rft sweep: one step", "rft",
            ["rft", "sweep", "--from", "0.1", "--to", "0.3", "--steps", "1"], ["--steps", "1"])
     drag = c.write("drag.csv", "psi_deg,f_perp,f_par\n0,abc,1\n")
@@ -347,6 +361,29 @@ def add_cases(c, trial_dir):
            folders=[trial_dir])
     c.case("batch --out into a non-empty folder without manifest", "output folder",
            ["batch", trial, "--out", thesis], [thesis], inputs=[trial], folders=[thesis])
+    # A user's file with the same name as an output: the folder is refused, the file kept.
+    def users_folder(name, file_name, text):
+        folder = c.path(name)
+        os.makedirs(folder, exist_ok=True)
+        with open(os.path.join(folder, file_name), "w") as stream:
+            stream.write(text)
+        return folder
+
+    mine = users_folder("mine_xray", "truth.json", '{"my": "measurements"}\n')
+    c.case("synth xray --out a folder holding the user's truth.json", "output folder",
+           ["synth", "xray", "--out", mine, "--frames", "10", "--size", "64x64"],
+           [mine, ".scincus-manifest"], folders=[mine])
+    mine = users_folder("mine_deck", "in.scincus", "# my hand-tuned LAMMPS input\n")
+    c.case("dem export-lammps --out a folder holding the user's in.scincus", "output folder",
+           ["dem", "export-lammps", scene_ok, "--out", mine], [mine, ".scincus-manifest"],
+           inputs=[scene_ok], folders=[mine])
+    c.case("dem export-lammps --out the folder holding the scene", "output folder",
+           ["dem", "export-lammps", scene_ok, "--out", c.path("inputs")],
+           [c.path("inputs"), "scene_ok.toml"], inputs=[scene_ok], folders=[c.path("inputs")])
+    mine = users_folder("mine_docs", "ACCURACY.md", "# my own accuracy notes\n")
+    c.case("bench accuracy --out a folder holding the user's ACCURACY.md", "output folder",
+           ["bench", "accuracy", "--quick", "--out", mine], [mine, ".scincus-manifest"],
+           folders=[mine])
     c.case("batch: missing input folder", "batch",
            ["batch", c.path("inputs", "no_trials"), "--out", c.path("b")], ["no_trials"],
            outputs=[c.path("b")])
@@ -361,7 +398,7 @@ def main():
     args = parser.parse_args()
     os.makedirs(args.work, exist_ok=True)
     corpus = Corpus(os.path.abspath(args.scincus), os.path.abspath(args.work))
-    for stale in ("out", "thesis", "cwd"):
+    for stale in ("out", "thesis", "cwd", "mine_xray", "mine_deck", "mine_docs"):
         shutil.rmtree(corpus.path(stale), ignore_errors=True)
     trial_dir = build_fixtures(corpus)
     add_cases(corpus, trial_dir)
