@@ -12,6 +12,41 @@
 namespace scincus::analysis {
 namespace fs = std::filesystem;
 
+namespace {
+
+// analysis.dem needs a scene that exists; a relative scene path is read from `folder` (the
+// configuration's, as a user writing it expects).
+void check_dem_scene(AnalysisSettings& analysis, const std::string& file, const fs::path& folder) {
+  if (!analysis.dem) return;
+  auto& scene = analysis.dem_scene;
+  if (scene.empty()) {
+    throw core::InputError(file, "analysis.dem_scene", "\"\"",
+                           "a swimmer scene TOML when analysis.dem = true "
+                           "(e.g. dem/scenes/tiny_sandfish.toml)");
+  }
+  if (fs::path(scene).is_relative()) scene = (folder / scene).string();
+  if (!fs::is_regular_file(scene))
+    throw core::InputError(file, "analysis.dem_scene", scene, "an existing scene file");
+}
+
+// The sections' own validation, once every section is read.
+void check_sections(const AnalysisConfig& config, const std::string& file) {
+  tracking::validate(config.tracking);
+  config.wave_fit.validate();
+  rft::validate(config.rft);
+  rft::validate(config.body);
+  if (config.analysis.curvature_positions < 3) {
+    throw core::InputError(file, "analysis.curvature_positions",
+                           std::to_string(config.analysis.curvature_positions), "at least 3");
+  }
+  if (config.analysis.sweep_steps < 2) {
+    throw core::InputError(file, "analysis.sweep_steps",
+                           std::to_string(config.analysis.sweep_steps), "at least 2");
+  }
+}
+
+}  // namespace
+
 nlohmann::json AnalysisConfig::to_json() const {
   nlohmann::json json;
   json["config_file"] = source.empty() ? std::string("(defaults)") : source;
@@ -58,18 +93,7 @@ AnalysisConfig load_analysis_config(const fs::path& path) {
     core::load_settings(*table, file, name, options);
   };
   section("analysis", config.analysis);
-  if (config.analysis.dem) {
-    auto& scene = config.analysis.dem_scene;
-    if (scene.empty()) {
-      throw core::InputError(file, "analysis.dem_scene", "\"\"",
-                             "a swimmer scene TOML when analysis.dem = true "
-                             "(e.g. dem/scenes/tiny_sandfish.toml)");
-    }
-    // A relative scene path is read from the configuration's folder, as a user writing it expects.
-    if (fs::path(scene).is_relative()) scene = (path.parent_path() / scene).string();
-    if (!fs::is_regular_file(scene))
-      throw core::InputError(file, "analysis.dem_scene", scene, "an existing scene file");
-  }
+  check_dem_scene(config.analysis, file, path.parent_path());
   section("tracking", config.tracking);
   section("wave_fit", config.wave_fit);
   section("curvature", config.curvature);
@@ -124,19 +148,13 @@ AnalysisConfig load_analysis_config(const fs::path& path) {
       config.electrodes.push_back(electrode);
     }
   }
-  tracking::validate(config.tracking);
-  config.wave_fit.validate();
-  rft::validate(config.rft);
-  rft::validate(config.body);
-  if (config.analysis.curvature_positions < 3) {
-    throw core::InputError(file, "analysis.curvature_positions",
-                           std::to_string(config.analysis.curvature_positions), "at least 3");
-  }
-  if (config.analysis.sweep_steps < 2) {
-    throw core::InputError(file, "analysis.sweep_steps",
-                           std::to_string(config.analysis.sweep_steps), "at least 2");
-  }
+  check_sections(config, file);
   return config;
+}
+
+void check_analysis_config(AnalysisConfig& config, const fs::path& scene_folder) {
+  check_dem_scene(config.analysis, "", scene_folder);
+  check_sections(config, "");
 }
 
 }  // namespace scincus::analysis

@@ -98,6 +98,11 @@ struct AnalysisConfig {
 // [curvature], [emg], [phase], [body], [rft], [figures]. InputError naming file, key and line.
 AnalysisConfig load_analysis_config(const std::filesystem::path& path);
 
+// The checks load_analysis_config makes once the file is read, for a configuration changed after
+// loading (the Python module's keyword settings): analysis.dem_scene exists (a relative path is
+// resolved against scene_folder; empty: the working folder), each section validates. InputError.
+void check_analysis_config(AnalysisConfig& config, const std::filesystem::path& scene_folder = {});
+
 struct StepTiming {
   std::string step;
   double seconds = 0.0;

@@ -9,6 +9,7 @@
 #include <set>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include <pybind11/numpy.h>
@@ -20,6 +21,7 @@
 #include "core/error.hpp"
 #include "core/matrix.hpp"
 #include "core/phase_lag.hpp"
+#include "core/settings.hpp"
 
 // Tables are bound as classes with numpy columns, not converted to lists.
 PYBIND11_MAKE_OPAQUE(scincus::core::BurstTable)
@@ -70,20 +72,32 @@ std::vector<double> to_vector(const py::handle& values, const char* name);
 // TOML keys, the struct's own defaults for anything not given. A keyword no field claims, or a
 // value of the wrong type, is a TypeError; values are then checked by the library's validation
 // (ValueError with its message).
+//
+// prefix names the TOML table in messages ("analysis." for analyze(analysis={...})).
 class KwargsReader {
  public:
-  explicit KwargsReader(const py::dict& kwargs) : kwargs_(kwargs) {}
+  explicit KwargsReader(const py::dict& kwargs, std::string prefix = "")
+      : kwargs_(kwargs), prefix_(std::move(prefix)) {}
 
   template <class T>
   void operator()(const char* name, T& field, const char* /*doc*/) {
     known_.insert(name);
     if (!kwargs_.contains(name)) return;
-    read(kwargs_[name], name, field);
+    read(kwargs_[name], (prefix_ + name).c_str(), field);
+  }
+  // A field with a range: checked as the TOML reader checks it, with its message.
+  template <class T>
+  void operator()(const char* name, T& field, const char* doc, core::Range range) {
+    (*this)(name, field, doc);
+    if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
+      if (kwargs_.contains(name)) check_range(prefix_ + name, double(field), range);
+    }
   }
   // Call after every visit(): rejects keywords that no field claimed.
   void reject_unknown(const char* function) const;
 
  private:
+  static void check_range(const std::string& name, double value, core::Range range);
   [[noreturn]] static void wrong(const char* name, const py::handle& value, const char* want);
   static void read(const py::handle& value, const char* name, bool& field);
   static void read(const py::handle& value, const char* name, int& field);
@@ -100,6 +114,7 @@ class KwargsReader {
   }
 
   py::dict kwargs_;
+  std::string prefix_;
   std::set<std::string> known_;
 };
 

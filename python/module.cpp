@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "core/error.hpp"
 #include "core/hdf5_file.hpp"
 #include "core/progress.hpp"
@@ -59,10 +61,16 @@ void KwargsReader::reject_unknown(const char* function) const {
   for (const auto& item : kwargs_) {
     const auto key = py::str(item.first).cast<std::string>();
     if (!known_.count(key)) {
-      throw py::type_error(std::string(function) + "() got an unexpected keyword argument '" + key +
-                           "'");
+      throw py::type_error(std::string(function) + "() got an unexpected keyword argument '" +
+                           prefix_ + key + "'");
     }
   }
+}
+
+void KwargsReader::check_range(const std::string& name, double value, core::Range range) {
+  if (value >= range.min && value <= range.max) return;
+  throw core::InputError("", name, core::format_value(value),
+                         fmt::format("from {} to {}", range.min, range.max));
 }
 
 void KwargsReader::wrong(const char* name, const py::handle& value, const char* want) {

@@ -13,6 +13,10 @@ namespace detail {
 
 class DictWriter {
  public:
+  template <class T, class Range>
+  void operator()(const char* name, const T& field, const char* doc, const Range& /*range*/) {
+    (*this)(name, field, doc);
+  }
   template <class T>
   void operator()(const char* name, const T& field, const char* /*doc*/) {
     if constexpr (std::is_enum_v<T>) {
@@ -29,6 +33,10 @@ class DictWriter {
 
 class DocWriter {
  public:
+  template <class T, class Range>
+  void operator()(const char* name, const T& field, const char* doc, const Range& /*range*/) {
+    (*this)(name, field, doc);
+  }
   template <class T>
   void operator()(const char* name, const T& field, const char* doc) {
     text_ << "    " << name << " = ";
