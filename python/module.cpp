@@ -19,10 +19,11 @@
 namespace scincus::python {
 namespace {
 
-// The library's two ways of saying that an input path does not exist (core/hdf5_file.cpp,
-// core/atomic_output.cpp, tracking/video_input.cpp).
+// The library's ways of saying that an input path does not exist (core/hdf5_file.cpp,
+// core/atomic_output.cpp, tracking/video_input.cpp; rft_model/force_law.cpp for a medium file).
 bool names_missing_file(const core::InputError& error) {
-  return error.expected() == "file not found" || error.value() == "not found";
+  return error.expected() == "file not found" || error.value() == "not found" ||
+         error.expected() == "no such medium file";
 }
 
 }  // namespace
