@@ -449,7 +449,27 @@ std::vector<double> take_channel(core::EmgRecording& recording, const std::strin
   return values;
 }
 
+void require_finite(const core::EmgRecording& recording, const std::string& file) {
+  const std::ptrdiff_t n = recording.samples.cols();
+  for (int c = 0; c < recording.channel_count(); ++c) {
+    const auto row = recording.samples.row(c);
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
+      if (std::isfinite(row[i])) continue;
+      throw core::InputError(
+          file,
+          "channel " + recording.channels[std::size_t(c)].name + ", sample " + std::to_string(i) +
+              " (t = " + core::format_value(recording.time_offset_s + double(i) / recording.fs_hz) +
+              " s)",
+          core::format_value(row[i]), "finite samples (or --fill-nan to interpolate gaps)");
+    }
+  }
+}
+
 int check_finite(core::EmgRecording& recording, const std::string& file, bool fill) {
+  if (!fill) {
+    require_finite(recording, file);
+    return 0;
+  }
   int filled = 0;
   const std::ptrdiff_t n = recording.samples.cols();
   for (int c = 0; c < recording.channel_count(); ++c) {
@@ -463,14 +483,6 @@ int check_finite(core::EmgRecording& recording, const std::string& file, bool fi
     }
     if (first_bad < 0) continue;
     const std::string name = recording.channels[std::size_t(c)].name;
-    if (!fill) {
-      throw core::InputError(
-          file,
-          "channel " + name + ", sample " + std::to_string(first_bad) + " (t = " +
-              core::format_value(recording.time_offset_s + double(first_bad) / recording.fs_hz) +
-              " s)",
-          core::format_value(row[first_bad]), "finite samples (or --fill-nan to interpolate gaps)");
-    }
     std::ptrdiff_t previous = -1;
     for (std::ptrdiff_t i = 0; i < n; ++i) {
       if (std::isfinite(row[i])) {

@@ -37,6 +37,8 @@ std::vector<double> take_channel(core::EmgRecording& recording, const std::strin
 // set, in which case each gap is interpolated linearly (ends: nearest value) and the count of
 // filled samples is returned.
 int check_finite(core::EmgRecording& recording, const std::string& file, bool fill);
+// The check alone (check_finite without fill), on a recording it does not modify.
+void require_finite(const core::EmgRecording& recording, const std::string& file);
 
 // Channel map from flags: one position per channel (SVL fraction), one side for all.
 void apply_channel_map(core::EmgRecording& recording, const std::vector<double>& positions_svl,

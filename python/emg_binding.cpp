@@ -45,7 +45,15 @@ core::EmgRecording recording_from(const py::object& signal, const py::object& fs
 emg::EmgAnalysis emg_bursts(const py::object& signal, const py::object& fs_hz,
                             const py::object& rest, double time_offset_s,
                             const py::object& channels, const py::kwargs& kwargs) {
-  core::EmgRecording recording = recording_from(signal, fs_hz, time_offset_s, channels);
+  // An EmgRecording that neither fs nor channels changes is read in place (no copy of its
+  // samples; `signal` keeps it alive through the call); anything else is built into `built`.
+  core::EmgRecording built;
+  const core::EmgRecording* recording = &built;
+  if (py::isinstance<core::EmgRecording>(signal) && fs_hz.is_none() && channels.is_none()) {
+    recording = &signal.cast<const core::EmgRecording&>();
+  } else {
+    built = recording_from(signal, fs_hz, time_offset_s, channels);
+  }
   auto options = options_from_kwargs<emg::BurstOptions>(kwargs, "emg_bursts");
   // rest: "auto" (the quietest window) or (start_s, end_s) on the recording's clock, as --rest.
   if (py::isinstance<py::str>(rest)) {
@@ -59,8 +67,8 @@ emg::EmgAnalysis emg_bursts(const py::object& signal, const py::object& fs_hz,
   }
   py::gil_scoped_release release;
   // NaN samples are refused, as the command line refuses them without --fill-nan.
-  emg::check_finite(recording, "signal", false);
-  return emg::analyze_emg(recording, options);
+  emg::require_finite(*recording, "signal");
+  return emg::analyze_emg(*recording, options);
 }
 
 }  // namespace

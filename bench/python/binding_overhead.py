@@ -1,14 +1,20 @@
 #!/usr/bin/env python3
-"""Binding overhead and a plain numpy/scipy comparison, on one trial file (the sample trial).
+"""Binding overhead and a plain numpy/scipy comparison, on one trial file (the sample trial's
+analysis, which holds its tracks and EMG).
 
 1. scincus.fit_wave and scincus.emg_bursts against the same library calls from C++
-   (binding_overhead_bench, Google Benchmark): the median time of each, and the overhead.
+   (binding_overhead_bench, Google Benchmark), measured alike and interleaved: each round runs
+   the C++ bench once (one Google Benchmark run of each call: the mean time per call over the
+   iterations it chose) and the Python calls for the same number of iterations (the mean time
+   per call), in alternating order. Reported: the median over rounds of each, and the overhead as
+   the ratio of the medians (with the median of the per-round ratios).
 2. scincus.emg_bursts against a plain numpy/scipy rest-threshold detector on the same array:
    time, and the onset error of each against the trial's true bursts (/truth/emg_bursts).
 
-Usage (from the repository root, after building scincus_python and binding_overhead_bench):
+Usage (from the repository root, after building scincus_python and binding_overhead_bench, and
+`scincus analyze` on the sample trial into out/sample, as scripts/demo.sh does):
   PYTHONPATH=build/python python3 bench/python/binding_overhead.py \
-      sample_data/trial/trial.h5 build/python/binding_overhead_bench
+      out/sample/results.h5 build/python/binding_overhead_bench [rounds]
 """
 import json
 import os
@@ -33,19 +39,60 @@ def median_time(call, repeats):
     return statistics.median(times)
 
 
-def cpp_medians(bench, trial, repeats):
-    """Median wall time per call (s) of each C++ benchmark, over `repeats` repetitions."""
+def cpp_round(bench, trial, min_time_s):
+    """One Google Benchmark run of each C++ call: name -> (mean wall s per call, mean CPU s per
+    call of the calling thread, iterations)."""
     output = subprocess.run(
-        [bench, f"--benchmark_repetitions={repeats}", "--benchmark_format=json",
-         "--benchmark_report_aggregates_only=true"],
+        [bench, f"--benchmark_min_time={min_time_s}", "--benchmark_format=json"],
         check=True, capture_output=True, text=True,
         env={**os.environ, "SCINCUS_BENCH_TRIAL": trial}).stdout
-    medians = {}
+    result = {}
     for b in json.loads(output)["benchmarks"]:
-        if b.get("aggregate_name") == "median":
-            scale = {"ms": 1e-3, "us": 1e-6, "ns": 1e-9, "s": 1.0}[b["time_unit"]]
-            medians[b["run_name"]] = b["real_time"] * scale
-    return medians
+        scale = {"ms": 1e-3, "us": 1e-6, "ns": 1e-9, "s": 1.0}[b["time_unit"]]
+        result[b["run_name"]] = (b["real_time"] * scale, b["cpu_time"] * scale,
+                                 int(b["iterations"]))
+    return result
+
+
+def python_round(calls, iterations):
+    """Each Python call run `iterations[name]` times in a loop: name -> (mean wall s per call,
+    mean CPU s per call of this thread), the two times Google Benchmark reports."""
+    result = {}
+    for name, call in calls.items():
+        wall, cpu = time.perf_counter(), time.thread_time()
+        for _ in range(iterations[name]):
+            call()
+        n = iterations[name]
+        result[name] = ((time.perf_counter() - wall) / n, (time.thread_time() - cpu) / n)
+    return result
+
+
+def overhead(bench, trial_path, trial, rounds, min_time_s=0.5):
+    fs = trial.emg.fs_hz
+    # emg_bursts with fs given copies the recording into a new one first (the path a numpy array
+    # takes): the cost of an input copy, against the same C++ call.
+    calls = {"BM_FitWave": lambda: scincus.fit_wave(trial.tracks, check=False),
+             "BM_EmgBursts": lambda: scincus.emg_bursts(trial.emg),
+             "BM_EmgBursts copied": lambda: scincus.emg_bursts(trial.emg, fs=fs)}
+    for call in calls.values():
+        call()  # warm: first-touch allocations, FFTW plans
+    # A first C++ run picks the iteration counts (Google Benchmark's own choice) for both halves.
+    iterations = {name: n for name, (_, _, n) in cpp_round(bench, trial_path, min_time_s).items()}
+    iterations["BM_EmgBursts copied"] = iterations["BM_EmgBursts"]
+    cpp = {name: [] for name in calls}
+    py = {name: [] for name in calls}
+    for r in range(rounds):
+        if r % 2 == 0:
+            c = cpp_round(bench, trial_path, min_time_s)
+            p = python_round(calls, iterations)
+        else:
+            p = python_round(calls, iterations)
+            c = cpp_round(bench, trial_path, min_time_s)
+        c["BM_EmgBursts copied"] = c["BM_EmgBursts"]
+        for name in calls:
+            cpp[name].append(c[name][:2])
+            py[name].append(p[name])
+    return iterations, cpp, py
 
 
 def scipy_bursts(x, fs, rest_s, h=4.0, min_duration_s=0.030, min_gap_s=0.050):
@@ -81,16 +128,30 @@ def onset_errors(found, truth):
 
 def main():
     trial_path, bench = sys.argv[1], sys.argv[2]
-    repeats = int(sys.argv[3]) if len(sys.argv) > 3 else 15
+    rounds = int(sys.argv[3]) if len(sys.argv) > 3 else 10
+    repeats = 15
     trial = scincus.read_trial(trial_path)
-    cpp = cpp_medians(bench, trial_path, repeats)
-    py_fit = median_time(lambda: scincus.fit_wave(trial.tracks, check=False), repeats)
-    py_emg = median_time(lambda: scincus.emg_bursts(trial.emg), repeats)
-    print("| call | C++ median (ms) | Python median (ms) | overhead |")
-    print("|---|---|---|---|")
-    for name, py in (("fit_wave", py_fit), ("emg_bursts", py_emg)):
-        c = cpp["BM_FitWave" if name == "fit_wave" else "BM_EmgBursts"]
-        print(f"| {name} | {c * 1e3:.3f} | {py * 1e3:.3f} | {100 * (py / c - 1):+.1f} % |")
+    if trial.tracks is None or trial.emg is None:
+        sys.exit(f"{trial_path}: needs /tracking/markers and /emg/raw (the results.h5 of "
+                 "`scincus analyze` on the sample trial has both)")
+    iterations, cpp, py = overhead(bench, trial_path, trial, rounds)
+    print(f"{rounds} interleaved rounds; per round, each call's mean over the iterations Google "
+          "Benchmark chose (in brackets). CPU: the calling thread's CPU time (what a loaded "
+          "machine disturbs least); wall: elapsed time")
+    print()
+    print("| call | time | C++ median (ms) | Python median (ms) | Python / C++ (ratio of medians) "
+          "| median of per-round ratios | range of per-round ratios | ratio of the fastest rounds |")
+    print("|---|---|---|---|---|---|---|---|")
+    for label, name in (("fit_wave", "BM_FitWave"), ("emg_bursts", "BM_EmgBursts"),
+                        ("emg_bursts, recording copied (fs= given)", "BM_EmgBursts copied")):
+        for kind, k in (("CPU", 1), ("wall", 0)):
+            c = statistics.median(x[k] for x in cpp[name])
+            p = statistics.median(x[k] for x in py[name])
+            ratios = [b[k] / a[k] for a, b in zip(cpp[name], py[name])]
+            fastest = min(x[k] for x in py[name]) / min(x[k] for x in cpp[name])
+            print(f"| {label} [{iterations[name]}] | {kind} | {c * 1e3:.3f} | {p * 1e3:.3f} | "
+                  f"{p / c:.3f} | {statistics.median(ratios):.3f} | {min(ratios):.3f} to "
+                  f"{max(ratios):.3f} | {fastest:.3f} |")
 
     # scincus.emg_bursts against the scipy detector, each channel with its own rest window
     # (the quietest one scincus found, so both see the same rest).
