@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "core/error.hpp"
 #include "core/hdf5_file.hpp"
 #include "core/progress.hpp"
@@ -17,10 +19,11 @@
 namespace scincus::python {
 namespace {
 
-// The library's two ways of saying that an input path does not exist (core/hdf5_file.cpp,
-// core/atomic_output.cpp, tracking/video_input.cpp).
+// The library's ways of saying that an input path does not exist (core/hdf5_file.cpp,
+// core/atomic_output.cpp, tracking/video_input.cpp; rft_model/force_law.cpp for a medium file).
 bool names_missing_file(const core::InputError& error) {
-  return error.expected() == "file not found" || error.value() == "not found";
+  return error.expected() == "file not found" || error.value() == "not found" ||
+         error.expected() == "no such medium file";
 }
 
 }  // namespace
@@ -59,10 +62,16 @@ void KwargsReader::reject_unknown(const char* function) const {
   for (const auto& item : kwargs_) {
     const auto key = py::str(item.first).cast<std::string>();
     if (!known_.count(key)) {
-      throw py::type_error(std::string(function) + "() got an unexpected keyword argument '" + key +
-                           "'");
+      throw py::type_error(std::string(function) + "() got an unexpected keyword argument '" +
+                           prefix_ + key + "'");
     }
   }
+}
+
+void KwargsReader::check_range(const std::string& name, double value, core::Range range) {
+  if (value >= range.min && value <= range.max) return;
+  throw core::InputError("", name, core::format_value(value),
+                         fmt::format("from {} to {}", range.min, range.max));
 }
 
 void KwargsReader::wrong(const char* name, const py::handle& value, const char* want) {
