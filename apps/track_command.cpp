@@ -31,6 +31,7 @@ struct TrackArguments {
   double fps = 0.0;
   double px_per_mm = 0.0;
   std::string method = "model";
+  std::string marker_profile = "gaussian";
   std::string out;
   std::string csv;
   std::string seed_csv;
@@ -96,6 +97,9 @@ void check_arguments(const TrackArguments& args) {
 TrackSummary track_from_video(TrackArguments& args) {
   if (!tracking::parse(args.method, args.options.detection.method)) {
     throw core::InputError("", "--method", args.method, "centroid, gaussian or model");
+  }
+  if (!tracking::parse(args.marker_profile, args.options.detection.marker_profile)) {
+    throw core::InputError("", "--marker-profile", args.marker_profile, "gaussian or disc");
   }
   if (!args.seed_csv.empty()) {
     // Seeds: frame 0 of a TRACKS.csv (e.g. a digitizer's points via `track --import ... --csv`).
@@ -230,6 +234,10 @@ void add_track_command(CLI::App& app) {
       ->capture_default_str();
   command
       ->add_option("--method", args->method, "Sub-pixel localization: model, centroid or gaussian")
+      ->capture_default_str();
+  command
+      ->add_option("--marker-profile", args->marker_profile,
+                   "Spot the model method fits: gaussian or disc (a sharp opaque bead)")
       ->capture_default_str();
   command->add_option("--out", args->out, "Trial file to write or add /tracking to");
   command->add_option("--csv", args->csv, "TRACKS.csv: frame,marker,x_px,y_px,quality");

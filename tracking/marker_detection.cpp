@@ -90,6 +90,21 @@ std::string_view to_string(LocalizationMethod method) {
   return "centroid";
 }
 
+std::string_view to_string(MarkerProfile profile) {
+  return profile == MarkerProfile::disc ? "disc" : "gaussian";
+}
+
+bool parse(std::string_view text, MarkerProfile& profile) {
+  if (text == "gaussian") {
+    profile = MarkerProfile::gaussian;
+  } else if (text == "disc") {
+    profile = MarkerProfile::disc;
+  } else {
+    return false;
+  }
+  return true;
+}
+
 bool parse(std::string_view text, LocalizationMethod& method) {
   if (text == "centroid") {
     method = LocalizationMethod::centroid;
@@ -198,9 +213,33 @@ double pixel_noise(const cv::Mat& frame, const cv::Mat& background, const cv::Ma
 
 }  // namespace
 
+namespace {
+constexpr double kImagingBlurPx = 0.8;  // the imaging chain's blur SD, as in marker_sigma()
+constexpr double kDiscStep = 1.0 / 16;  // ρ² step of the disc tables, px²
+}  // namespace
+
 MarkerDetector::MarkerDetector(const DetectionOptions& options) : options_(options) {
   validate(options_);
   const double d = options_.marker_diameter_px;
+  // The projection of an opaque bead: a disc of radius R blurred by the imaging chain,
+  // p(ρ) ≈ ½ erfc((ρ − R)/(√2 s)) (the edge-spread of a straight edge; R ≫ s), and
+  // ∂p/∂x0 = (u/ρ) φ((ρ − R)/s)/s. Least squares with this template and its derivatives is the
+  // matched estimator of the bead's centre, where the Gaussian of marker_sigma() is not (its
+  // shape differs from a flat-topped disc, which costs efficiency against the Cramér–Rao bound).
+  {
+    const double radius = 0.5 * d, s = kImagingBlurPx;
+    const double reach = radius + 2 * options_.marker_sigma() + 3;  // beyond any score window
+    const auto count = std::size_t(reach * reach * 2 / kDiscStep) + 2;
+    disc_value_.resize(count);
+    disc_slope_.resize(count);
+    for (std::size_t k = 0; k < count; ++k) {
+      const double rho = std::sqrt(double(k) * kDiscStep);
+      const double z = (rho - radius) / s;
+      disc_value_[k] = float(0.5 * std::erfc(z / std::sqrt(2.0)));
+      const double density = std::exp(-0.5 * z * z) / (std::sqrt(2 * M_PI) * s);
+      disc_slope_[k] = float(rho > 1e-9 ? density / rho : 0.0);
+    }
+  }
   const double sigma = options_.effective_bandpass_sigma();
   bandpass_kernel_ = gaussian_kernel(sigma);
   // pyrDown's 5-tap kernel has variance 1 px² at its input scale; the search band-pass adds the
@@ -505,7 +544,8 @@ MarkerScore MarkerDetector::score(const PreparedFrame& frame, double x_px, doubl
   return s;
 }
 
-MarkerScore MarkerDetector::score_once(const PreparedFrame& frame, double x_px, double y_px) const {
+MarkerScore MarkerDetector::score_once(const PreparedFrame& frame, double x_px, double y_px,
+                                       Spot spot) const {
   // Least squares of the contrast c on the basis 1, u, v, g, g u / σ², g v / σ² (u, v offsets
   // from (x, y); g the Gaussian spot of SD σ; the last two are ∂g/∂x0 and ∂g/∂y0, so a small
   // offset of the spot costs nothing). Reference for the construction: a matched filter with a
@@ -530,9 +570,20 @@ MarkerScore MarkerDetector::score_once(const PreparedFrame& frame, double x_px, 
     const double v = y - y_px;
     for (int x = window.x; x < window.x + window.width; ++x) {
       const double u = x - x_px;
-      const double g = std::exp(-(u * u + v * v) * inv2);
+      const double rho2 = u * u + v * v;
+      double g, slope;  // the spot and its ∂/∂x0 over u
+      if (spot == Spot::gaussian) {
+        g = std::exp(-rho2 * inv2);
+        slope = g * inv_s2;
+      } else {
+        const double at = std::min(rho2 / kDiscStep, double(disc_value_.size() - 2));
+        const auto k = std::size_t(at);
+        const double w = at - double(k);
+        g = (1 - w) * disc_value_[k] + w * disc_value_[k + 1];
+        slope = (1 - w) * disc_slope_[k] + w * disc_slope_[k + 1];
+      }
       Eigen::Matrix<double, 6, 1> b;
-      b << 1.0, u * scale, v * scale, g, g * u * inv_s2, g * v * inv_s2;
+      b << 1.0, u * scale, v * scale, g, slope * u, slope * v;
       const double value = row[x];
       normal.selfadjointView<Eigen::Lower>().rankUpdate(b);
       rhs += value * b;
@@ -698,7 +749,8 @@ bool MarkerDetector::model_fit(const PreparedFrame& frame, Detection& detection)
   const double radius = 0.5 * options_.marker_diameter_px;
   double x = detection.x_px, y = detection.y_px;
   for (int it = 0; it < options_.max_iterations; ++it) {
-    const MarkerScore s = score_once(frame, x, y);
+    const MarkerScore s = score_once(
+        frame, x, y, options_.marker_profile == MarkerProfile::disc ? Spot::disc : Spot::gaussian);
     if (!(s.likeness > 0)) return false;  // no dark spot here
     x += s.shift_x_px, y += s.shift_y_px;
     if (std::hypot(x - detection.x_px, y - detection.y_px) > radius) return false;  // wandered

@@ -57,6 +57,13 @@ enum class LocalizationMethod { centroid, gaussian, model };
 std::string_view to_string(LocalizationMethod method);
 bool parse(std::string_view text, LocalizationMethod& method);
 
+// The spot the marker model's position iterations fit (method model): a Gaussian of the marker's
+// spread, or the disc of an opaque bead blurred by the imaging chain's 0.8 px (the matched
+// template where the image is a sharp disc; docs/tracking.md compares the two).
+enum class MarkerProfile { gaussian, disc };
+std::string_view to_string(MarkerProfile profile);
+bool parse(std::string_view text, MarkerProfile& profile);
+
 struct DetectionOptions {
   double marker_diameter_px = 6.0;
   double bandpass_sigma_px = 0.0;    // 0: sqrt(R²/4 + 0.8²), the marker's own spread
@@ -69,6 +76,7 @@ struct DetectionOptions {
   double min_likeness = 0.5;         // marker model: weakest likeness of a detection (0-1)
   double min_significance = 3.0;     // marker model: weakest spot amplitude, standard errors
   LocalizationMethod method = LocalizationMethod::model;
+  MarkerProfile marker_profile = MarkerProfile::gaussian;
 
   template <class V>
   void visit(V& v) {
@@ -83,6 +91,7 @@ struct DetectionOptions {
     v("min_likeness", min_likeness, "weakest marker likeness of a detection (0-1)");
     v("min_significance", min_significance, "weakest spot amplitude, standard errors");
     v("method", method, "sub-pixel localization: centroid, gaussian or model");
+    v("marker_profile", marker_profile, "spot the model method fits: gaussian or disc");
   }
   double effective_bandpass_sigma() const;
   double effective_background_sigma() const;
@@ -177,9 +186,15 @@ class MarkerDetector {
   Detection centroid(const PreparedFrame& frame, double x_px, double y_px) const;
   void gaussian_fit(const PreparedFrame& frame, Detection& detection) const;
   bool model_fit(const PreparedFrame& frame, Detection& detection) const;  // false: kept
-  MarkerScore score_once(const PreparedFrame& frame, double x_px, double y_px) const;
+  // spot: the Gaussian of marker_sigma() (scoring: how marker-like) or the blurred disc (the
+  // model's position iterations: the matched template of an opaque bead, see disc_profile_).
+  enum class Spot { gaussian, disc };
+  MarkerScore score_once(const PreparedFrame& frame, double x_px, double y_px,
+                         Spot spot = Spot::gaussian) const;
 
   DetectionOptions options_;
+  // The blurred disc against ρ² (step kDiscStep px²): value, and its ∂/∂x0 divided by u.
+  std::vector<float> disc_value_, disc_slope_;
   cv::Mat bandpass_kernel_;  // full resolution
   cv::Mat search_kernel_;    // at the search scale (after the pyrDown, if any)
   cv::Mat surround_kernel_;  // the candidate image's surround, 3 band-pass σ, search scale

@@ -33,6 +33,19 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
+// The localizers compared: each method, and the model with the disc profile.
+struct Variant {
+  const char* name;
+  LocalizationMethod method;
+  MarkerProfile profile;
+};
+constexpr Variant kVariants[] = {
+    {"model", LocalizationMethod::model, MarkerProfile::gaussian},
+    {"model, disc profile", LocalizationMethod::model, MarkerProfile::disc},
+    {"centroid", LocalizationMethod::centroid, MarkerProfile::gaussian},
+    {"gaussian", LocalizationMethod::gaussian, MarkerProfile::gaussian},
+};
+
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
@@ -160,10 +173,10 @@ void throughput(int frames) {
   fmt::print(
       "| method | frames/s | ms/frame | prepare ms | detect+localize ms "
       "|\n|---|---|---|---|---|\n");
-  for (LocalizationMethod method :
-       {LocalizationMethod::model, LocalizationMethod::centroid, LocalizationMethod::gaussian}) {
+  for (const Variant& variant : kVariants) {
     DetectionOptions options;
-    options.method = method;
+    options.method = variant.method;
+    options.marker_profile = variant.profile;
     const MarkerDetector detector(options);
     double prepare_s = 0, detect_s = 0;
     std::size_t found = 0;
@@ -178,8 +191,8 @@ void throughput(int frames) {
       detect_s += t2 - t1;
     }
     const double per = (prepare_s + detect_s) / frames;
-    fmt::print("| {} | {:.0f} | {:.3f} | {:.3f} | {:.3f} |\n", to_string(method), 1.0 / per,
-               1e3 * per, 1e3 * prepare_s / frames, 1e3 * detect_s / frames);
+    fmt::print("| {} | {:.0f} | {:.3f} | {:.3f} | {:.3f} |\n", variant.name, 1.0 / per, 1e3 * per,
+               1e3 * prepare_s / frames, 1e3 * detect_s / frames);
     fmt::print("(candidates localized per frame: {:.1f})\n", double(found) / frames);
   }
 }
@@ -200,13 +213,11 @@ void reference_trial() {
       "| method | detected | identity swaps (frames) | breaks | RMS px | track CPU s (incl. "
       "decoding) "
       "|\n|---|---|---|---|---|---|\n");
-  for (LocalizationMethod method :
-       {LocalizationMethod::model, LocalizationMethod::centroid, LocalizationMethod::gaussian}) {
-    // Feed the in-memory frames through a folder-free path: write nothing, reuse track_video via
-    // a tiny reader substitute is not possible, so link here with the same classes.
+  for (const Variant& variant : kVariants) {
     VideoTrackingOptions options;
     options.markers = o.markers;
-    options.detection.method = method;
+    options.detection.method = variant.method;
+    options.detection.marker_profile = variant.profile;
     // track_video needs a VideoReader; write the frames to a lossless AVI in the temp folder.
     static std::string path;
     if (path.empty()) {
@@ -240,7 +251,7 @@ void reference_trial() {
       }
       swaps += swapped;
     }
-    fmt::print("| {} | {:.4f} | {} | {} | {:.3f} | {:.2f} |\n", to_string(method),
+    fmt::print("| {} | {:.4f} | {} | {} | {:.3f} | {:.2f} |\n", variant.name,
                result.detected_fraction, swaps, result.identity_breaks,
                std::sqrt(sum2 / double(std::max(1L, count))), track_s);
   }
@@ -292,12 +303,12 @@ void textured(int frames) {
                  100.0 * (1.0 - double(matched) / double(total)), double(extra) / frames,
                  1e3 * seconds / frames);
     };
-    for (LocalizationMethod method :
-         {LocalizationMethod::model, LocalizationMethod::centroid, LocalizationMethod::gaussian}) {
+    for (const Variant& variant : kVariants) {
       DetectionOptions options;
-      options.method = method;
+      options.method = variant.method;
+      options.marker_profile = variant.profile;
       const MarkerDetector detector(options);
-      report(std::string(to_string(method)), [&](const cv::Mat& image) {
+      report(variant.name, [&](const cv::Mat& image) {
         std::vector<cv::Point2d> found;
         for (const auto& d : detector.detect(image)) found.emplace_back(d.x_px, d.y_px);
         return found;
@@ -324,16 +335,17 @@ int main(int argc, char** argv) {
       "false/frame | µs/marker |\n");
   fmt::print("|---|---|---|---|---|---|---|---|---|---|\n");
   for (double cnr : {5.0, 2.0}) {
-    for (LocalizationMethod method :
-         {LocalizationMethod::model, LocalizationMethod::centroid, LocalizationMethod::gaussian}) {
+    for (const Variant& variant : kVariants) {
+      const LocalizationMethod method = variant.method;
       for (double bandpass : {0.0, 1.0, 1.4, 2.2, 3.0}) {
         DetectionOptions options;
         options.method = method;
+        options.marker_profile = variant.profile;
         options.bandpass_sigma_px = bandpass;
         const Accuracy a = measure(cnr, options, frames);
         fmt::print(
             "| {} | {} | {} | {:.2f} | {:.3f} | {:.3f} | {:.2f} | {:.3f} | {:.2f} | {:.2f} |\n",
-            cnr, to_string(method),
+            cnr, variant.name,
             bandpass > 0 ? fmt::format("{:.1f}", bandpass)
                          : fmt::format("{:.2f} (default)", options.effective_bandpass_sigma()),
             options.effective_window_sigma(), a.rms, a.crlb, a.rms / a.crlb, a.found,

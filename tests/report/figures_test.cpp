@@ -121,6 +121,7 @@ TEST(Figures, StackedPanelsGetFewRoundTicksAndACaptionOffTheData) {
   for (double amplitude : {170.0, 0.00018, 3.0}) {
     Panel panel;
     Series trace;
+    trace.title = "trace";
     Series second;
     second.second_axis = true;
     for (int i = 0; i <= 100; ++i) {

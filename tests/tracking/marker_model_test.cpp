@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <vector>
 
@@ -175,6 +176,60 @@ TEST(MarkerModel, FieldBoundaryIsNotAMarker) {
     EXPECT_LT(nearest(s.markers, d.x_px, d.y_px), 0.3);
     EXPECT_TRUE(field.contains(d.x_px, d.y_px));
   }
+}
+
+// The two spot profiles of the model method on spots drawn here at random sub-pixel positions
+// (5 × 8 grid, 4 frames): sharp discs (blur 0.7 px, not the detector's assumed 0.8) and Gaussian
+// blobs of the same second moment. Each profile is best on the shape it describes; the numbers
+// are printed so that the trade-off docs/tracking.md reports can be read off.
+double rms_error(MarkerProfile profile, bool gaussian_blobs) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> offset(-0.5, 0.5);
+  DetectionOptions o = options_for(6.0);
+  o.marker_profile = profile;
+  const MarkerDetector detector(o);
+  double sum2 = 0;
+  int count = 0;
+  for (int frame = 0; frame < 4; ++frame) {
+    Scene s;
+    s.level = cv::Mat(200, 320, CV_32F, cv::Scalar(150));
+    for (int i = 0; i < 8; ++i) {
+      for (int j = 0; j < 5; ++j) {
+        const cv::Point2d p(30 + 37.0 * i + offset(rng), 30 + 36.0 * j + offset(rng));
+        if (gaussian_blobs) {
+          const double sd = std::sqrt(9.0 / 4 + 0.49);  // the disc's per-axis variance + blur
+          for (int y = int(p.y) - 10; y <= int(p.y) + 10; ++y) {
+            for (int x = int(p.x) - 10; x <= int(p.x) + 10; ++x) {
+              const double r2 = (x - p.x) * (x - p.x) + (y - p.y) * (y - p.y);
+              s.level.at<float>(y, x) *= float(1.0 - 0.3 * std::exp(-r2 / (2 * sd * sd)));
+            }
+          }
+        } else {
+          add_disc(s, p.x, p.y, 6.0, 0.3);
+        }
+        s.markers.push_back(p);
+      }
+    }
+    for (const auto& d : detector.detect(finish(s, 100 + unsigned(frame)))) {
+      const double e = nearest(s.markers, d.x_px, d.y_px);
+      if (e < 2.0) sum2 += e * e, ++count;
+    }
+    EXPECT_GE(count, 40 * (frame + 1) - 1);
+  }
+  return std::sqrt(sum2 / std::max(1, count));
+}
+
+TEST(MarkerModel, EachSpotProfileIsBestOnTheShapeItDescribes) {
+  const double disc_on_discs = rms_error(MarkerProfile::disc, false);
+  const double gauss_on_discs = rms_error(MarkerProfile::gaussian, false);
+  const double disc_on_blobs = rms_error(MarkerProfile::disc, true);
+  const double gauss_on_blobs = rms_error(MarkerProfile::gaussian, true);
+  std::printf("sharp discs: disc profile %.3f px, gaussian profile %.3f px\n", disc_on_discs,
+              gauss_on_discs);
+  std::printf("gaussian blobs: disc profile %.3f px, gaussian profile %.3f px\n", disc_on_blobs,
+              gauss_on_blobs);
+  EXPECT_LT(disc_on_discs, 0.95 * gauss_on_discs);
+  EXPECT_LT(gauss_on_blobs, disc_on_blobs);
 }
 
 TEST(MarkerModel, BadOptionsAreRefused) {
