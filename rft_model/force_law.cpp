@@ -26,16 +26,16 @@ std::string toml_string(const std::string& text) {
   return quoted + "\"";
 }
 
-// glass_3mm_dem_medium(): C_S, C_F, C_L (Pa at 7.6 cm), γ, as in
+// glass_3mm_dem_medium(): C_S, C_F, C_L (Pa at 7.6 cm), γ of the side drag per length, as in
 // rft_model/media/glass_3mm_dem.toml.
-constexpr double kGlass3mmDem[4] = {7476.254854578954, 4202.37964108566, -32.51092729542688,
-                                    2.1711993794786837};
+constexpr double kGlass3mmDem[4] = {4514.362897079327, 140.45123330914583, 648.5683657188165,
+                                    5.900204534547292};
 constexpr const char* kGlass3mmDemSource =
-    "DEM rod drag at 7.6 cm depth in 3 mm glass (scincus dem, dem/scenes/calibration_square_rod"
-    ".toml: 52 500 grains, 15.2 x 8.8 cm box, seed rod 40 x 16 x 16 mm, 0.2 m/s over 48 mm, psi"
-    " 0,15,45,90 deg, bed seed 1), seed law fitted by scincus rft fit-forcelaw with C_L free, r"
-    "ms 130 Pa; standard errors c_s 261 Pa, c_f 445 Pa, c_l 543 Pa, gamma 0.212; axial drag inc"
-    "ludes the rod's end faces; scincus 0.1.0, 2026-12-20";
+    "DEM side drag per length at 7.6 cm depth in 3 mm glass (scincus dem, dem/scenes/calibratio"
+    "n_square_rod.toml: 52 500 grains, 15.2 x 8.8 cm box, 16 x 16 mm rods of 40, 60 and 80 mm d"
+    "ifferenced so the end faces cancel, 0.2 m/s over 48 mm, psi 0-90 deg in 15 deg steps, bed "
+    "seed 1), seed law fitted by scincus rft fit-forcelaw with C_L free, rms 155 Pa; standard e"
+    "rrors c_s 107 Pa, c_f 292 Pa, c_l 395 Pa, gamma 1.17; scincus 0.1.0, 2026-12-20";
 
 }  // namespace
 

@@ -101,7 +101,8 @@ Medium placeholder_medium();
 // The low-Reynolds reference medium, c_⊥/c_∥ = 2.
 Medium low_reynolds_medium();
 // 3 mm glass calibrated by scincus's own DEM (rft_model/media/glass_3mm_dem.toml, same numbers; a
-// test checks they agree): the seed law fitted to rod drags at 7.6 cm depth (docs/rft_model.md).
+// test checks they agree): the seed law fitted to the side drag per length of rods at 7.6 cm depth,
+// their end faces cancelled by differencing two lengths (docs/rft_model.md).
 // The default medium of `scincus rft`.
 Medium glass_3mm_dem_medium();
 // A medium by name or file: "" or "glass_3mm_dem" → glass_3mm_dem_medium(); "placeholder" →

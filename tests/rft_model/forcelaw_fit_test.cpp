@@ -210,12 +210,12 @@ TEST(ForceLawFit, DepthColumnSetsReferenceDepthAndScales) {
 }
 
 // The shipped DEM medium is the fit of its checked-in drag table (change detector for the file:
-// refitting bench/rft_model/dem_calibration/drag_glass_7p6cm.csv must give its coefficients).
+// refitting bench/rft_model/dem_calibration/drag_glass_7p6cm_side.csv must give its coefficients).
 TEST(ForceLawFit, Glass3mmDemMediumReproducesItsFit) {
   const Medium m = load_medium(testing::source_dir() / "rft_model/media/glass_3mm_dem.toml");
   const ForceLawFit fit =
       fit_force_law(read_drag_table(testing::source_dir() /
-                                    "bench/rft_model/dem_calibration/drag_glass_7p6cm.csv"),
+                                    "bench/rft_model/dem_calibration/drag_glass_7p6cm_side.csv"),
                     ForceLaw::seed);
   EXPECT_NEAR(fit.medium.c_s, m.c_s, 1e-6 * m.c_s);
   EXPECT_NEAR(fit.medium.c_f, m.c_f, 1e-6 * m.c_s);
