@@ -1,6 +1,6 @@
 scincus_add_module(dem
   SOURCES accuracy_sweep.cpp contact.cpp scene.cpp engine.cpp walls.cpp effect_registry.cpp
-          intruders.cpp bed.cpp overlap.cpp
+          intruders.cpp body_contacts.cpp rod.cpp swimmer.cpp bed.cpp overlap.cpp
           recorders.cpp simulation.cpp lammps_export.cpp lammps_import.cpp
   DEPENDS scincus_core Eigen3::Eigen OpenMP::OpenMP_CXX)
 # The pair kernel's loops vectorize only with these (dem/contact.hpp, root and select): no errno

@@ -53,7 +53,7 @@ std::optional<double> scene_body_collision_time(const Scene& scene) {
   if (scene.intruders.empty() && !scene.swimmer) return std::nullopt;
   // A grain moving at the expected speed meets a body surface moving at its largest speed; the
   // body is infinitely massive (m_eff = the grain's mass) and has the grain's own stiffness (as
-  // in the body-contact kernel, dem/intruders.cpp).
+  // in the body-contact kernel, dem/body_contacts.cpp).
   const double v = scene.run.expected_speed_m_s + scene_body_speed(scene);
   double t_c = std::numeric_limits<double>::max();
   for (const auto& a : scene.species) {
