@@ -1,9 +1,11 @@
 scincus_add_module(dem
-  SOURCES accuracy_sweep.cpp contact.cpp scene.cpp engine.cpp walls.cpp effect_registry.cpp
+  SOURCES accuracy_sweep.cpp contact.cpp scene.cpp engine.cpp pair_kernel.cpp
+          neighbours.cpp walls.cpp effect_registry.cpp
           intruders.cpp body_contacts.cpp rod.cpp swimmer.cpp bed.cpp overlap.cpp
           recorders.cpp simulation.cpp lammps_export.cpp lammps_import.cpp
   DEPENDS scincus_core Eigen3::Eigen OpenMP::OpenMP_CXX)
-# The pair kernel's loops vectorize only with these (dem/contact.hpp, root and select): no errno
-# from sqrt, no FP traps (ternaries become blends), and no FP contraction, so that a contact
-# computed in a vector lane gives the same bits as one in the scalar remainder.
+# The pair kernel's loops (dem/pair_kernel.cpp) vectorize only with these (dem/contact.hpp, root
+# and select): no errno from sqrt, no FP traps (ternaries become blends), and no FP contraction, so
+# that a contact computed in a vector lane gives the same bits as one in the scalar remainder. They
+# apply to every file of the module, so that code moved between its files computes the same bits.
 target_compile_options(scincus_dem PRIVATE -fno-math-errno -fno-trapping-math -ffp-contract=off)

@@ -144,7 +144,7 @@ class Engine {
   // Sets forces (and torques) for the current positions and velocities (also done at start).
   void compute_forces();
 
-  // Internals shared with the kernel variants (dem/engine.cpp).
+  // Internals shared with the pair kernel and the neighbour lists (dem/engine_internal.hpp).
   struct PairArrays;
   class PairKernel;
   struct Blocks;
