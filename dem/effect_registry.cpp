@@ -4,6 +4,8 @@
 
 #include <array>
 
+#include "dem/intruders.hpp"
+
 namespace scincus::dem {
 namespace {
 
@@ -40,26 +42,27 @@ bool grid(const Scene& s) {
 }
 
 const std::array<EffectRow, 10> kRegistry{{
-    {"HertzNormal", EffectKind::kernel, Phase::pair_forces, hertz, nullptr, false,
+    {"HertzNormal", EffectKind::kernel, Phase::pair_forces, hertz, nullptr, false, false,
      "F_n = k d^3/2 - G_n v_n d^1/2, never attractive"},
-    {"LinearNormal", EffectKind::kernel, Phase::pair_forces, linear, nullptr, false,
+    {"LinearNormal", EffectKind::kernel, Phase::pair_forces, linear, nullptr, false, false,
      "F_n = k d - G_n v_n, never attractive"},
-    {"CoulombFriction", EffectKind::kernel, Phase::pair_forces, coulomb, nullptr, false,
+    {"CoulombFriction", EffectKind::kernel, Phase::pair_forces, coulomb, nullptr, false, false,
      "F_t = -mu F_n t (sliding, no static friction)"},
-    {"CundallHistory", EffectKind::kernel, Phase::pair_forces, cundall, nullptr, false,
+    {"CundallHistory", EffectKind::kernel, Phase::pair_forces, cundall, nullptr, false, false,
      "F_t = -min(k_t |xi|, mu F_n) xi^, xi = integral of v_t, kept across list rebuilds"},
-    {"ParticleRotation", EffectKind::kernel, Phase::kick_drift, rotation, nullptr, false,
+    {"ParticleRotation", EffectKind::kernel, Phase::kick_drift, rotation, nullptr, false, false,
      "grain angular velocity integrated; contacts apply torques"},
-    {"Walls", EffectKind::force, Phase::wall_forces, walls, make_walls, true,
+    {"Walls", EffectKind::force, Phase::wall_forces, walls, make_walls, true, false,
      "container planes (one effect per declared wall)"},
-    {"Gravity", EffectKind::force, Phase::body_forces, gravity, make_gravity, true,
+    {"Gravity", EffectKind::force, Phase::body_forces, gravity, make_gravity, true, true,
      "m g on every grain"},
-    {"RodDrag", EffectKind::motion, Phase::intruder_forces, rods, make_rods, false,
+    {"RodDrag", EffectKind::motion, Phase::intruder_forces, rods, make_rods, false, false,
      "rigid rods dragged at constant velocity; grain forces on them recorded"},
-    {"Swimmer", EffectKind::motion, Phase::intruder_forces, swimmer, make_swimmer, false,
+    {"Swimmer", EffectKind::motion, Phase::intruder_forces, swimmer, make_swimmer, false, false,
      "segmented body, wave-driven joints, free position and heading, joint torques"},
     {"GranularTemperatureGrid", EffectKind::recorder, Phase::record, grid,
-     make_granular_temperature_grid, false, "mean flow and granular temperature per grid cell"},
+     make_granular_temperature_grid, false, false,
+     "mean flow and granular temperature per grid cell"},
 }};
 
 }  // namespace
@@ -68,10 +71,24 @@ std::span<const EffectRow> effect_registry() {
   return kRegistry;
 }
 
-void assemble_run_effects(const Scene& scene, Engine& engine) {
+SetupContext setup_context(const Scene& scene, double bed_surface_z_m) {
+  SetupContext setup;
+  setup.bed_surface_z_m = bed_surface_z_m;
+  if (scene.gravity && scene.gravity->acceleration_m_s2.size() == 3) {
+    const auto& g = scene.gravity->acceleration_m_s2;
+    setup.gravity_m_s2 = {g[0], g[1], g[2]};
+  }
+  return setup;
+}
+
+SetupContext setup_context(const Scene& scene, const Particles& grains) {
+  return setup_context(scene, bed_surface_z(grains));
+}
+
+void assemble_run_effects(const Scene& scene, Engine& engine, const SetupContext& setup) {
   for (const EffectRow& row : kRegistry) {
     if (row.assembled_by_engine || !row.make || !row.declared(scene)) continue;
-    for (auto& effect : row.make(scene, engine)) engine.add_effect(std::move(effect));
+    for (auto& effect : row.make(scene, engine, setup)) engine.add_effect(std::move(effect));
   }
 }
 

@@ -23,24 +23,37 @@ struct EffectRow {
   Phase phase;
   bool (*declared)(const Scene&);
   // Builds the effect objects (nullptr for kernel rows).
-  std::vector<std::unique_ptr<Effect>> (*make)(const Scene&, Engine&);
+  std::vector<std::unique_ptr<Effect>> (*make)(const Scene&, Engine&, const SetupContext&);
   bool assembled_by_engine;  // walls and gravity: the engine builds them; intruders and recorders
                              // are built by the run (they need the bed surface)
+  // Gravity: a listed body force (applied by Engine::compute_forces), that Engine::step adds
+  // inside the closing half kick instead (SetupContext::gravity_m_s2; one pass over the grains).
+  bool in_closing_kick;
   const char* doc;
 };
 
 std::span<const EffectRow> effect_registry();
 
+// The set-up context of a scene on a bed whose surface is at `bed_surface_z_m`, and on `grains`
+// (their bed_surface_z). The gravity is the scene's (zero without).
+SetupContext setup_context(const Scene& scene, double bed_surface_z_m);
+SetupContext setup_context(const Scene& scene, const Particles& grains);
+
 // Builds the run-level effects (intruders, swimmer, recorders) that the scene declares, in table
 // order, and adds them to the engine.
-void assemble_run_effects(const Scene& scene, Engine& engine);
+void assemble_run_effects(const Scene& scene, Engine& engine, const SetupContext& setup);
 
 // Factories (one file each).
-std::vector<std::unique_ptr<Effect>> make_walls(const Scene& scene, Engine& engine);
-std::vector<std::unique_ptr<Effect>> make_gravity(const Scene& scene, Engine& engine);
-std::vector<std::unique_ptr<Effect>> make_rods(const Scene& scene, Engine& engine);
-std::vector<std::unique_ptr<Effect>> make_swimmer(const Scene& scene, Engine& engine);
+std::vector<std::unique_ptr<Effect>> make_walls(const Scene& scene, Engine& engine,
+                                                const SetupContext& setup);
+std::vector<std::unique_ptr<Effect>> make_gravity(const Scene& scene, Engine& engine,
+                                                  const SetupContext& setup);
+std::vector<std::unique_ptr<Effect>> make_rods(const Scene& scene, Engine& engine,
+                                               const SetupContext& setup);
+std::vector<std::unique_ptr<Effect>> make_swimmer(const Scene& scene, Engine& engine,
+                                                  const SetupContext& setup);
 std::vector<std::unique_ptr<Effect>> make_granular_temperature_grid(const Scene& scene,
-                                                                    Engine& engine);
+                                                                    Engine& engine,
+                                                                    const SetupContext& setup);
 
 }  // namespace scincus::dem

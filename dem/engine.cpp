@@ -102,16 +102,18 @@ Engine::Engine(const Scene& scene, Particles particles, const EngineOptions& opt
   pairs_->history = scene_.contact.tangential == TangentialModel::cundall;
   kernel_ = make_pair_kernel(scene_);
   phase_effects_.resize(kPhaseCount);
+  const SetupContext setup = setup_context(scene_, p_);
+  gravity_m_s2_ = setup.gravity_m_s2;
   // Kernel-level effects are reported, the force/motion effects are assembled from the registry.
   for (const EffectRow& row : effect_registry()) {
     if (!row.declared(scene_)) continue;
     if (row.kind == EffectKind::kernel) {
       kernel_effects_.push_back(row.name);
     } else if (row.make && row.assembled_by_engine) {
-      for (auto& effect : row.make(scene_, *this)) {
+      for (auto& effect : row.make(scene_, *this, setup)) {
         // Gravity stays a listed body force (and is applied by compute_forces), but in step() it
         // is added inside the closing kick: one pass over the grains instead of two.
-        if (row.name == std::string_view("Gravity")) gravity_effect_ = effect.get();
+        if (row.in_closing_kick) gravity_effect_ = effect.get();
         add_effect(std::move(effect));
       }
     }
@@ -297,8 +299,7 @@ template <bool kGravity, bool kRotation>
 void Engine::kick_with(int lo, int hi) {
   const GrainArrays a(p_);
   if constexpr (kGravity) {
-    const auto& g = scene_.gravity->acceleration_m_s2;
-    const double gx = g[0], gy = g[1], gz = g[2];
+    const double gx = gravity_m_s2_.x, gy = gravity_m_s2_.y, gz = gravity_m_s2_.z;
     for (int i = lo; i < hi; ++i) {
       a.fx[i] += a.mass[i] * gx;
       a.fy[i] += a.mass[i] * gy;

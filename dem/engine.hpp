@@ -42,6 +42,14 @@ struct Particles {
 
 class Engine;
 
+// What the set-up knows beyond the scene's settings, handed to every effect factory
+// (dem/effect_registry.hpp, setup_context).
+struct SetupContext {
+  double bed_surface_z_m = 0.0;  // bed_surface_z (dem/intruders.hpp) of the grains the run starts
+                                 // from, before grains are cleared for the bodies
+  Vec3 gravity_m_s2;             // the declared gravity; zero without
+};
+
 // An effect: one job (a force term, a motion, a recorder) in one phase.
 class Effect {
  public:
@@ -182,6 +190,7 @@ class Engine {
   std::vector<std::unique_ptr<Effect>> effects_;
   std::vector<std::vector<Effect*>> phase_effects_;
   const Effect* gravity_effect_ = nullptr;  // applied inside kick() during step()
+  Vec3 gravity_m_s2_;                       // what the closing kick adds (SetupContext)
   // What step() runs inside the force region (plan_force_region): the wall effects when each is
   // a GrainRangeEffect and nothing runs between the pair forces and them, and the closing kick
   // when nothing serial runs between the walls and it either.
@@ -210,7 +219,6 @@ class Engine {
 
  public:
   int threads() const { return threads_; }
-  double bed_surface_z = 0.0;  // set by the run before the intruders are assembled
 };
 
 // Thrown when a run produces NaN or its kinetic energy blows up; the caller writes a checkpoint.

@@ -77,7 +77,8 @@ class GranularTemperatureGrid final : public Effect {
 
 }  // namespace
 
-std::vector<std::unique_ptr<Effect>> make_granular_temperature_grid(const Scene& scene, Engine&) {
+std::vector<std::unique_ptr<Effect>> make_granular_temperature_grid(const Scene& scene, Engine&,
+                                                                    const SetupContext&) {
   std::vector<std::unique_ptr<Effect>> out;
   out.push_back(std::make_unique<GranularTemperatureGrid>(scene));
   return out;

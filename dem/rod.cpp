@@ -115,10 +115,11 @@ const RodRecord& rod_record(const Effect& rod_effect) {
   return static_cast<const RodDrag&>(rod_effect).record();
 }
 
-std::vector<std::unique_ptr<Effect>> make_rods(const Scene& scene, Engine& engine) {
+std::vector<std::unique_ptr<Effect>> make_rods(const Scene& scene, Engine&,
+                                               const SetupContext& setup) {
   std::vector<std::unique_ptr<Effect>> out;
   for (const auto& rod : scene.intruders) {
-    out.push_back(std::make_unique<RodDrag>(scene, rod, engine.bed_surface_z));
+    out.push_back(std::make_unique<RodDrag>(scene, rod, setup.bed_surface_z_m));
   }
   return out;
 }

@@ -40,9 +40,9 @@ RunResult run_scene_on(const Scene& scene, Particles grains, const RunOptions& o
   const OverlapHistogram at_rest = check_initial_overlaps(grains, scene, source);
   result.initial_max_overlap_over_radius = at_rest.max();
   result.initial_overlap_p99_over_radius = at_rest.p99();
-  const double surface = bed_surface_z(grains);
-  result.surface_z_m = surface;
-  const auto boxes = initial_intruder_boxes(scene, surface);
+  const SetupContext setup = setup_context(scene, grains);
+  result.surface_z_m = setup.bed_surface_z_m;
+  const auto boxes = initial_intruder_boxes(scene, setup.bed_surface_z_m);
   result.removed_for_intruders = remove_overlapping(grains, boxes);
 
   EngineOptions engine_options;
@@ -50,8 +50,7 @@ RunResult run_scene_on(const Scene& scene, Particles grains, const RunOptions& o
   engine_options.skin_m = scene_skin(scene);
   engine_options.threads = options.threads > 0 ? options.threads : scene.run.threads;
   Engine engine(scene, std::move(grains), engine_options);
-  engine.bed_surface_z = surface;
-  assemble_run_effects(scene, engine);
+  assemble_run_effects(scene, engine, setup);
 
   result.particles = int(engine.particles().size());
   result.dt_s = engine.dt();

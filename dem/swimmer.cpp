@@ -133,17 +133,15 @@ struct SwimmerState {
   double gravity_z = 0.0;  // the declared gravity's vertical component (0 when absent)
   SwimmerRecord record;
 
-  SwimmerState(const Scene& scene, const SwimmerSettings& s, double surface_z)
+  SwimmerState(const Scene& scene, const SwimmerSettings& s, const SetupContext& setup)
       : model(s), contacts(choose_body_contacts(scene)) {
-    z = surface_z - s.depth_m;
+    z = setup.bed_surface_z_m - s.depth_m;
     const auto& box = scene.container.size_m;
     com = {s.start_x_m > 0.0 ? s.start_x_m : 0.5 * box[0], 0.5 * box[1], z};
     for (int k = 0; k < model.segments(); ++k) total_mass += model.mass(k);
     interval = scene.recorders.interval_s;
     free_depth = s.free_depth;
-    if (scene.gravity && scene.gravity->acceleration_m_s2.size() == 3) {
-      gravity_z = scene.gravity->acceleration_m_s2[2];
-    }
+    gravity_z = setup.gravity_m_s2.z;
     record_torques = scene.recorders.joint_torques;
     record.wave_speed_m_s = model.wave_speed();
     record.lambda_m = model.lambda();
@@ -314,8 +312,9 @@ const SwimmerRecord* swimmer_record(Engine& engine) {
   return dynamics ? &dynamics->s_->finish() : nullptr;
 }
 
-std::vector<std::unique_ptr<Effect>> make_swimmer(const Scene& scene, Engine& engine) {
-  auto state = std::make_shared<SwimmerState>(scene, *scene.swimmer, engine.bed_surface_z);
+std::vector<std::unique_ptr<Effect>> make_swimmer(const Scene& scene, Engine&,
+                                                  const SetupContext& setup) {
+  auto state = std::make_shared<SwimmerState>(scene, *scene.swimmer, setup);
   state->segment_height = scene.swimmer->height_m;
   std::vector<std::unique_ptr<Effect>> out;
   out.push_back(std::make_unique<SwimmerContacts>(state));
@@ -325,7 +324,7 @@ std::vector<std::unique_ptr<Effect>> make_swimmer(const Scene& scene, Engine& en
 
 std::vector<BodyBox> swimmer_start_boxes(const Scene& scene, double surface_z) {
   std::vector<BodyBox> boxes;
-  SwimmerState s(scene, *scene.swimmer, surface_z);
+  SwimmerState s(scene, *scene.swimmer, setup_context(scene, surface_z));
   s.segment_height = scene.swimmer->height_m;
   s.place(0.0);
   const auto& box = scene.container.size_m;

@@ -113,8 +113,7 @@ class WallContacts final : public GrainRangeEffect {
 
 class Gravity final : public Effect {
  public:
-  explicit Gravity(const GravitySettings& g)
-      : gx_(g.acceleration_m_s2[0]), gy_(g.acceleration_m_s2[1]), gz_(g.acceleration_m_s2[2]) {}
+  explicit Gravity(Vec3 g) : gx_(g.x), gy_(g.y), gz_(g.z) {}
   std::string_view name() const override { return "Gravity"; }
   Phase phase() const override { return Phase::body_forces; }
   void apply(Engine& e) override {
@@ -134,7 +133,8 @@ class Gravity final : public Effect {
 
 }  // namespace
 
-std::vector<std::unique_ptr<Effect>> make_walls(const Scene& scene, Engine& engine) {
+std::vector<std::unique_ptr<Effect>> make_walls(const Scene& scene, Engine& engine,
+                                                const SetupContext&) {
   std::vector<std::unique_ptr<Effect>> out;
   for (const Wall& wall : engine.walls()) {
     dispatch_contact_model(
@@ -146,9 +146,10 @@ std::vector<std::unique_ptr<Effect>> make_walls(const Scene& scene, Engine& engi
   return out;
 }
 
-std::vector<std::unique_ptr<Effect>> make_gravity(const Scene& scene, Engine&) {
+std::vector<std::unique_ptr<Effect>> make_gravity(const Scene&, Engine&,
+                                                  const SetupContext& setup) {
   std::vector<std::unique_ptr<Effect>> out;
-  out.push_back(std::make_unique<Gravity>(*scene.gravity));
+  out.push_back(std::make_unique<Gravity>(setup.gravity_m_s2));
   return out;
 }
 

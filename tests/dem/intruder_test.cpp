@@ -163,8 +163,8 @@ TEST(Swimmer, FreeDepthFallsAtGWhenNoGrainTouchesIt) {
   options.skin_m = scene_skin(s);
   options.threads = 1;
   Engine e(s, far, options);
-  e.bed_surface_z = bed_surface_z(far);
-  assemble_run_effects(s, e);
+  const SetupContext setup = setup_context(s, far);
+  assemble_run_effects(s, e, setup);
   e.run(std::int64_t(0.1 / e.dt()));
   const SwimmerRecord* rec = swimmer_record(e);
   ASSERT_NE(rec, nullptr);
@@ -180,7 +180,7 @@ TEST(Swimmer, FreeDepthFallsAtGWhenNoGrainTouchesIt) {
   }
   const Eigen::Vector3d c = ata.ldlt().solve(atb);
   EXPECT_NEAR(2.0 * c[2], s.gravity->acceleration_m_s2[2], 1e-6 * 9.81);
-  EXPECT_NEAR(rec->z_m.front(), e.bed_surface_z - s.swimmer->depth_m, 1e-4);
+  EXPECT_NEAR(rec->z_m.front(), setup.bed_surface_z_m - s.swimmer->depth_m, 1e-4);
   EXPECT_NEAR(rec->x_m.back(), rec->x_m.front(), 1e-12);
   EXPECT_NEAR(rec->y_m.back(), rec->y_m.front(), 1e-12);
 }
