@@ -102,7 +102,8 @@ Engine::Engine(const Scene& scene, Particles particles, const EngineOptions& opt
   pairs_->history = scene_.contact.tangential == TangentialModel::cundall;
   kernel_ = make_pair_kernel(scene_);
   phase_effects_.resize(kPhaseCount);
-  const SetupContext setup = setup_context(scene_, p_);
+  // The bed surface is the run's (assemble_run_effects): the effects built here do not use it.
+  const SetupContext setup = setup_context(scene_, std::numeric_limits<double>::quiet_NaN());
   gravity_m_s2_ = setup.gravity_m_s2;
   // Kernel-level effects are reported, the force/motion effects are assembled from the registry.
   for (const EffectRow& row : effect_registry()) {

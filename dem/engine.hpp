@@ -46,7 +46,8 @@ class Engine;
 // (dem/effect_registry.hpp, setup_context).
 struct SetupContext {
   double bed_surface_z_m = 0.0;  // bed_surface_z (dem/intruders.hpp) of the grains the run starts
-                                 // from, before grains are cleared for the bodies
+                                 // from, before grains are cleared for the bodies; NaN for the
+                                 // effects the engine builds itself (walls, gravity)
   Vec3 gravity_m_s2;             // the declared gravity; zero without
 };
 
