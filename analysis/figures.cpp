@@ -8,6 +8,7 @@
 #include "core/log.hpp"
 #include "neuromech/kinematic_fields.hpp"
 #include "report/trace.hpp"
+#include "tracking/field_of_view_output.hpp"
 
 namespace scincus::analysis {
 namespace {
@@ -236,6 +237,15 @@ std::vector<report::FigureFiles> render_analysis_figures(const TrialAnalysis& a,
                            "time in the model cycle (s)", "s from snout (mm)", "τ (N m)"}));
   }
   if (a.sweep) render(sweep_figure(a));
+  if (a.field && !a.first_frame.empty()) {
+    // An image, not a plot: the frame with the field drawn on it (tracking draws it).
+    report::FigureFiles files;
+    files.name = "field_of_view";
+    files.png = std::filesystem::absolute(folder) / "field_of_view.png";
+    tracking::write_field_of_view_image(files.png, a.first_frame, *a.field, a.first_frame_markers);
+    files.rendered = true;
+    rendered.push_back(files);
+  }
   return rendered;
 }
 

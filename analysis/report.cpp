@@ -197,9 +197,10 @@ void write_analysis_html(const TrialAnalysis& a, const AnalysisConfig& config,
   auto figure_entry = [&](const std::string& name, const std::string& caption) {
     for (const auto& f : rendered) {
       if (f.name != name) continue;
+      // An image figure (the field of view) has no SVG and no script.
       report::HtmlFigure entry{f.rendered ? "figures/" + name + ".png" : "",
-                               f.rendered ? "figures/" + name + ".svg" : "",
-                               "figures/" + name + ".gp", caption};
+                               f.rendered && !f.svg.empty() ? "figures/" + name + ".svg" : "",
+                               f.script.empty() ? "" : "figures/" + name + ".gp", caption};
       if (!f.rendered) entry.caption += " (not rendered: " + f.message + ")";
       return std::optional<report::HtmlFigure>(entry);
     }
@@ -232,7 +233,12 @@ void write_analysis_html(const TrialAnalysis& a, const AnalysisConfig& config,
     }
     for (auto [name, caption] : {std::pair{"lateral_displacement_space_time",
                                            "Lateral displacement of the markers over time"},
-                                 std::pair{"curvature_space_time", "Curvature kappa(s,t)"}}) {
+                                 std::pair{"curvature_space_time", "Curvature κ(s,t)"},
+                                 std::pair{"field_of_view",
+                                           "Field of view: the first tracked frame with the "
+                                           "field's boundary (orange), the edge of the searched "
+                                           "region inside the margin (green) and the markers "
+                                           "tracked in it (red)"}}) {
       if (auto f = figure_entry(name, caption)) section.figures.push_back(*f);
     }
     html.sections.push_back(section);

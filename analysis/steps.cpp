@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -15,6 +16,7 @@
 #include "neuromech/midline_curvature.hpp"
 #include "rft_model/force_law.hpp"
 #include "tracking/curvature.hpp"
+#include "tracking/field_of_view_output.hpp"
 #include "tracking/pixel_tracks.hpp"
 #include "tracking/video_input.hpp"
 #include "tracking/video_tracking.hpp"
@@ -44,6 +46,17 @@ void AnalysisSteps::track_markers() {
       core::write_tracks(out, *a.in.tracks);
       core::write_settings(out, "/tracking/settings", config.tracking);
       out.write_attribute(tp::kTracking, "detected_fraction", result.detected_fraction);
+      // The field tracking searched, in the file and (with the first frame) in the report.
+      tracking::write_field_of_view(out, result.field);
+      a.field = result.field;
+      const int shown = std::clamp(result.first_frame, 0, std::max(0, result.tracks.frames() - 1));
+      tracking::VideoReader frames(video);
+      for (int k = 0; k <= shown && frames.read(a.first_frame); ++k) {
+      }
+      for (int j = 0; j < result.tracks.markers() && shown < result.tracks.frames(); ++j) {
+        a.first_frame_markers.emplace_back(result.tracks.x_px(shown, j),
+                                           result.tracks.y_px(shown, j));
+      }
     }
   } else if (!a.in.tracks) {
     skip("tracking: the trial has neither /tracking/markers nor /xray");

@@ -29,6 +29,7 @@
 #include "report/html.hpp"
 #include "rft_model/self_propulsion.hpp"
 #include "rft_model/sweep.hpp"
+#include "tracking/field_of_view.hpp"
 
 namespace scincus::analysis {
 
@@ -54,6 +55,9 @@ struct TrialAnalysis {
   std::optional<core::Field> curvature;         // /kinematics/curvature (figures, the file)
   std::optional<core::Field> timing_curvature;  // for the times of maximal convexity
   double heading_rad = 0.0;
+  std::optional<tracking::FieldOfView> field;  // where tracking searched (video tracked here)
+  cv::Mat first_frame;  // the first tracked frame of the video, for the field's figure
+  std::vector<cv::Point2d> first_frame_markers;  // the tracks in that frame, px
   core::BurstTable bursts;
   std::vector<double> rest_intensity;
   std::vector<std::pair<std::string, emg::HumReport>> hum;  // per channel: mains hum examined

@@ -16,6 +16,7 @@
 #include "core/progress.hpp"
 #include "core/settings.hpp"
 #include "core/trial_file.hpp"
+#include "tracking/field_of_view_output.hpp"
 #include "tracking/pixel_tracks.hpp"
 #include "tracking/point_import.hpp"
 #include "tracking/video_tracking.hpp"
@@ -49,29 +50,6 @@ struct TrackSummary {
   std::optional<tracking::FieldOfView> field;
   std::optional<std::string> missing_report;
 };
-
-// The field of view in the trial file: /tracking/field_of_view/boundary_px (vertices × 2, px,
-// before the margin) and attributes kind, margin_px, usable_fraction and, for an ellipse, its
-// centre, semi-axes and angle.
-void write_field(core::Hdf5File& file, const tracking::FieldOfView& field) {
-  const std::string group = std::string(core::trial_paths::kTracking) + "/field_of_view";
-  core::RowMatrix boundary(Eigen::Index(field.boundary_px.size()), 2);
-  for (std::size_t i = 0; i < field.boundary_px.size(); ++i) {
-    boundary(Eigen::Index(i), 0) = field.boundary_px[i].x;
-    boundary(Eigen::Index(i), 1) = field.boundary_px[i].y;
-  }
-  core::write_matrix(file, group + "/boundary_px", boundary, "px");
-  file.write_attribute(group, "kind", std::string(tracking::to_string(field.kind)));
-  file.write_attribute(group, "margin_px", field.margin_px);
-  file.write_attribute(group, "usable_fraction", field.usable_fraction());
-  if (field.kind == tracking::FieldKind::ellipse) {
-    file.write_attribute(group, "centre_x_px", field.centre_x_px);
-    file.write_attribute(group, "centre_y_px", field.centre_y_px);
-    file.write_attribute(group, "semi_axis_a_px", field.semi_axis_a_px);
-    file.write_attribute(group, "semi_axis_b_px", field.semi_axis_b_px);
-    file.write_attribute(group, "angle_deg", field.angle_deg);
-  }
-}
 
 void check_arguments(const TrackArguments& args) {
   if (!(args.fps > 0))
@@ -177,7 +155,7 @@ void run_track(TrackArguments& args) {
                          summary.detected_fraction);
     file.write_attribute(core::trial_paths::kTracking, "identity_breaks",
                          std::int64_t(summary.identity_breaks));
-    if (summary.field) write_field(file, *summary.field);
+    if (summary.field) tracking::write_field_of_view(file, *summary.field);
     if (args.import_file.empty()) {
       core::write_settings(file, "/tracking/settings", args.options);
     } else {

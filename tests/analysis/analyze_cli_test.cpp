@@ -289,6 +289,18 @@ TEST_F(AnalyzeEndToEnd, FiguresUseMicrovoltsSymbolsAndKeepTextOffTheData) {
   EXPECT_NE(kappa.find("κ > 0"), std::string::npos);
 }
 
+// The field of view tracking searched is stored with the tracks and drawn in the report.
+TEST_F(AnalyzeEndToEnd, FieldOfViewIsStoredAndDrawn) {
+  const std::string png = testing::read_file(report() / "figures" / "field_of_view.png");
+  ASSERT_GT(png.size(), 1000u);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  EXPECT_NE(testing::read_file(report() / "index.html").find("figures/field_of_view.png"),
+            std::string::npos);
+  const auto info = run_scincus("info " + testing::quoted(report() / "results.h5"));
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  EXPECT_NE(info.out.find("/tracking/field_of_view/boundary_px"), std::string::npos) << info.out;
+}
+
 TEST_F(AnalyzeEndToEnd, PooledSpeedVersusFrequencyHasEtaAsItsSlope) {
   // Constructed ground truth: the shared analysis's marker tracks replayed at 0.8, 1 and 1.25
   // times their frame rate are the same body wave at f scaled by that factor with λ unchanged, so
