@@ -219,12 +219,12 @@ void write_analysis_html(const TrialAnalysis& a, const AnalysisConfig& config,
             {name, report::cell(e.value * scale, 4), report::cell(e.se * scale, 2), units});
       };
       row("A", a.wave->amplitude_m, 1e3, "mm");
-      row("lambda", a.wave->lambda_m, 1e3, "mm");
+      row("λ", a.wave->lambda_m, 1e3, "mm");
       row("f", a.wave->f_hz, 1, "Hz");
       row("v_w", a.wave->v_w_m_s, 1e3, "mm/s");
       row("v_x", a.wave->v_x_m_s, 1e3, "mm/s");
-      row("eta", a.wave->eta, 1, "");
-      row("A / lambda", a.wave->a_over_lambda, 1, "");
+      row("η", a.wave->eta, 1, "");
+      row("A / λ", a.wave->a_over_lambda, 1, "");
       t.rows.push_back({"R²", report::cell(a.wave->r2, 4), "", ""});
       section.tables.push_back(t);
     } else {
@@ -305,7 +305,7 @@ void write_analysis_html(const TrialAnalysis& a, const AnalysisConfig& config,
               "Onset time and maximal-convexity time versus position, with the wave-speed fits"},
           std::pair{"torque_space_time", "RFT internal torque over one cycle"},
           std::pair{"eta_speed_vs_a_over_lambda",
-                    "eta and speed versus A/lambda (RFT) with this trial's point"}}) {
+                    "η and speed versus A/λ (RFT) with this trial's point"}}) {
       if (auto f = figure_entry(name, caption)) section.figures.push_back(*f);
     }
     html.sections.push_back(section);
