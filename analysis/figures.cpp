@@ -95,15 +95,6 @@ report::Figure onset_time_figure(const neuromech::WaveSpeeds& speeds) {
   return figure;
 }
 
-// Sign conventions are stored with the ASCII names of their symbols (core/field.hpp); figures
-// set the symbol.
-std::string with_symbols(std::string text) {
-  for (auto [name, symbol] : {std::pair{"kappa", "κ"}, std::pair{"tau", "τ"}}) {
-    if (text.rfind(name, 0) == 0) text = symbol + text.substr(std::string(name).size());
-  }
-  return text;
-}
-
 // EMG recorded in volts or millivolts is drawn in µV: surface and fine-wire EMG spans tens to
 // hundreds of µV, and "0.00015" tick labels are unreadable.
 struct EmgScale {
@@ -121,7 +112,7 @@ report::Figure emg_bursts_figure(const TrialAnalysis& a) {
   report::Figure figure;
   figure.name = "emg_bursts_curvature";
   figure.caption = "grey: EMG; red: curvature at the electrode; shaded: detected bursts; " +
-                   with_symbols(core::kCurvatureSign);
+                   core::typeset_sign_convention(core::kCurvatureSign);
   const auto& emg = *a.in.emg;
   const EmgScale scale = emg_display_scale(emg.units);
   for (const auto& e : a.electrodes) {
@@ -194,7 +185,7 @@ report::Figure heatmap_figure(std::string name, const core::Field& field, report
   report::Figure figure;
   figure.name = std::move(name);
   labels.field = &field;
-  labels.sign_note = with_symbols(field.sign_convention);
+  labels.sign_note = core::typeset_sign_convention(field.sign_convention);
   figure.heatmap = labels;
   return figure;
 }

@@ -1,10 +1,12 @@
 #include <cmath>
+#include <type_traits>
 
 #include <fmt/format.h>
 
 #include "analysis/trial_analysis.hpp"
 #include "core/json.hpp"
 #include "core/phase.hpp"
+#include "core/wave_json.hpp"
 #include "report/csv.hpp"
 
 namespace scincus::analysis {
@@ -18,17 +20,16 @@ report::HtmlTable write_analysis_tables(const TrialAnalysis& a,
                                         const std::filesystem::path& folder) {
   if (a.wave) {
     report::CsvTable csv{{"parameter", "value", "se", "units"}, {}};
-    auto add = [&](const char* name, const core::Estimate& e, const char* units) {
-      csv.rows.push_back({name, report::cell(e.value), report::cell(e.se), units});
-    };
-    add("A", a.wave->amplitude_m, "m");
-    add("lambda", a.wave->lambda_m, "m");
-    add("f", a.wave->f_hz, "Hz");
-    add("v_w", a.wave->v_w_m_s, "m/s");
-    add("v_x", a.wave->v_x_m_s, "m/s");
-    add("eta", a.wave->eta, "1");
-    add("A_over_lambda", a.wave->a_over_lambda, "1");
-    csv.rows.push_back({"r2", report::cell(a.wave->r2), "", "1"});
+    const core::WaveParameters& wave = *a.wave;
+    core::WaveParameters::visit_fields([&](const core::FieldInfo& f, auto member) {
+      using M = std::decay_t<decltype(wave.*member)>;
+      if constexpr (std::is_same_v<M, core::Estimate>) {
+        const core::Estimate& e = wave.*member;
+        csv.rows.push_back({f.shown.label, report::cell(e.value), report::cell(e.se), f.unit});
+      } else if constexpr (std::is_same_v<M, double>) {
+        csv.rows.push_back({f.shown.label, report::cell(wave.*member), "", f.unit});
+      }
+    });
     report::write_csv(folder / "kinematics.csv", csv);
   }
   if (a.in.emg) {
@@ -100,21 +101,7 @@ nlohmann::json analysis_summary(const TrialAnalysis& a, const AnalysisOutcome& o
   nlohmann::json summary;
   nlohmann::json kinematics = nlohmann::json::object();
   if (a.wave) {
-    // The same keys as `scincus wave --json`.
-    kinematics = {{"A_mm", number_or_null(a.wave->amplitude_m.value * 1e3)},
-                  {"lambda_mm", number_or_null(a.wave->lambda_m.value * 1e3)},
-                  {"f_hz", number_or_null(a.wave->f_hz.value)},
-                  {"v_w_mm_s", number_or_null(a.wave->v_w_m_s.value * 1e3)},
-                  {"v_x_mm_s", number_or_null(a.wave->v_x_m_s.value * 1e3)},
-                  {"eta", number_or_null(a.wave->eta.value)},
-                  {"a_over_lambda", number_or_null(a.wave->a_over_lambda.value)},
-                  {"r2", number_or_null(a.wave->r2)},
-                  {"A_mm_se", number_or_null(a.wave->amplitude_m.se * 1e3)},
-                  {"lambda_mm_se", number_or_null(a.wave->lambda_m.se * 1e3)},
-                  {"f_hz_se", number_or_null(a.wave->f_hz.se)},
-                  {"eta_se", number_or_null(a.wave->eta.se)},
-                  {"frames", a.wave->frames},
-                  {"markers", a.wave->markers}};
+    kinematics = core::wave_json(*a.wave);  // the same keys as `scincus wave --json`
   }
   nlohmann::json electrode_json = nlohmann::json::array();
   for (std::size_t e = 0; e < a.measured.size(); ++e) {
@@ -214,18 +201,18 @@ void write_analysis_html(const TrialAnalysis& a, const AnalysisConfig& config,
                           {"parameter", "value", "SE", "units"},
                           {},
                           "tables/kinematics.csv"};
-      auto row = [&](const char* name, const core::Estimate& e, double scale, const char* units) {
-        t.rows.push_back(
-            {name, report::cell(e.value * scale, 4), report::cell(e.se * scale, 2), units});
-      };
-      row("A", a.wave->amplitude_m, 1e3, "mm");
-      row("λ", a.wave->lambda_m, 1e3, "mm");
-      row("f", a.wave->f_hz, 1, "Hz");
-      row("v_w", a.wave->v_w_m_s, 1e3, "mm/s");
-      row("v_x", a.wave->v_x_m_s, 1e3, "mm/s");
-      row("η", a.wave->eta, 1, "");
-      row("A / λ", a.wave->a_over_lambda, 1, "");
-      t.rows.push_back({"R²", report::cell(a.wave->r2, 4), "", ""});
+      const core::WaveParameters& wave = *a.wave;
+      core::WaveParameters::visit_fields([&](const core::FieldInfo& f, auto member) {
+        using M = std::decay_t<decltype(wave.*member)>;
+        const double scale = f.shown.scale;
+        if constexpr (std::is_same_v<M, core::Estimate>) {
+          const core::Estimate& e = wave.*member;
+          t.rows.push_back({f.shown.symbol, report::cell(e.value * scale, 4),
+                            report::cell(e.se * scale, 2), f.shown.unit});
+        } else if constexpr (std::is_same_v<M, double>) {
+          t.rows.push_back({f.shown.symbol, report::cell(wave.*member * scale, 4), "", ""});
+        }
+      });
       section.tables.push_back(t);
     } else {
       section.paragraphs.push_back("No kinematics: " +

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <type_traits>
 
 #include <fmt/format.h>
 
@@ -14,6 +15,7 @@
 #include "apps/commands.hpp"
 #include "core/error.hpp"
 #include "core/trial_file.hpp"
+#include "core/wave_json.hpp"
 #include "tracking/curvature.hpp"
 #include "tracking/pixel_tracks.hpp"
 #include "tracking/wave_fit.hpp"
@@ -91,36 +93,21 @@ void run_wave(const WaveArguments& args) {
 
   const auto& w = fit.wave;
   if (args.json) {
-    print_json({{"A_mm", number_or_null(w.amplitude_m.value * 1e3)},
-                {"lambda_mm", number_or_null(w.lambda_m.value * 1e3)},
-                {"f_hz", number_or_null(w.f_hz.value)},
-                {"v_w_mm_s", number_or_null(w.v_w_m_s.value * 1e3)},
-                {"v_x_mm_s", number_or_null(w.v_x_m_s.value * 1e3)},
-                {"eta", number_or_null(w.eta.value)},
-                {"a_over_lambda", number_or_null(w.a_over_lambda.value)},
-                {"r2", number_or_null(w.r2)},
-                {"A_mm_se", number_or_null(w.amplitude_m.se * 1e3)},
-                {"lambda_mm_se", number_or_null(w.lambda_m.se * 1e3)},
-                {"f_hz_se", number_or_null(w.f_hz.se)},
-                {"eta_se", number_or_null(w.eta.se)},
-                {"frames", w.frames},
-                {"markers", w.markers}});
+    print_json(core::wave_json(w));
     return;
   }
-  auto line = [](const char* name, const core::Estimate& e, double scale, const char* unit) {
-    std::cout << fmt::format("  {:<14} {:>12.6g} ± {:<10.3g} {}\n", name, e.value * scale,
-                             e.se * scale, unit);
-  };
   std::cout << fmt::format("{}: {} frames, {} markers; {}\n", args.input, w.frames, w.markers,
                            fit.message);
-  line("A", w.amplitude_m, 1e3, "mm");
-  line("lambda", w.lambda_m, 1e3, "mm");
-  line("f", w.f_hz, 1.0, "Hz");
-  line("v_w", w.v_w_m_s, 1e3, "mm/s");
-  line("v_x", w.v_x_m_s, 1e3, "mm/s");
-  line("eta", w.eta, 1.0, "");
-  line("A/lambda", w.a_over_lambda, 1.0, "");
-  std::cout << fmt::format("  {:<14} {:>12.6f}\n", "R^2", w.r2);
+  core::WaveParameters::visit_fields([&](const core::FieldInfo& f, auto member) {
+    using M = std::decay_t<decltype(w.*member)>;
+    if constexpr (std::is_same_v<M, core::Estimate>) {
+      const core::Estimate& e = w.*member;
+      std::cout << fmt::format("  {:<14} {:>12.6g} ± {:<10.3g} {}\n", f.shown.label,
+                               e.value * f.shown.scale, e.se * f.shown.scale, f.shown.unit);
+    } else if constexpr (std::is_same_v<M, double>) {
+      std::cout << fmt::format("  {:<14} {:>12.6f}\n", f.shown.label, w.*member);
+    }
+  });
 }
 
 }  // namespace

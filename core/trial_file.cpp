@@ -2,9 +2,12 @@
 
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 #include <limits>
+#include <optional>
 
 #include "core/error.hpp"
 #include "core/output_error.hpp"
@@ -14,10 +17,9 @@ namespace tp = trial_paths;
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-double attribute_or_nan(const Hdf5File& file, const std::string& object, const std::string& name) {
-  return file.read_double_attribute(object, name).value_or(kNaN);
-}
+// A table longer than this is refused before its rows are allocated (a burst or electrode table
+// of a real trial has thousands of rows at most).
+constexpr std::size_t kMaxTableRows = 10'000'000;
 
 std::string string_attribute_or_empty(const Hdf5File& file, const std::string& object,
                                       const std::string& name) {
@@ -31,16 +33,6 @@ double required_attribute(const Hdf5File& file, const std::string& object,
   return *value;
 }
 
-void write_estimate(Hdf5File& file, const std::string& group, const std::string& name,
-                    const Estimate& estimate) {
-  file.write_attribute(group, name, estimate.value);
-  file.write_attribute(group, name + "_se", estimate.se);
-}
-
-Estimate read_estimate(const Hdf5File& file, const std::string& group, const std::string& name) {
-  return {attribute_or_nan(file, group, name), attribute_or_nan(file, group, name + "_se")};
-}
-
 void require_dims(const Hdf5File& file, const std::string& path,
                   const std::vector<std::uint64_t>& dims, std::size_t index, std::uint64_t want,
                   const std::string& meaning) {
@@ -51,23 +43,6 @@ void require_dims(const Hdf5File& file, const std::string& path,
                      "expected " + std::to_string(want) + " (" + meaning + ")");
   }
 }
-
-// Compound records as stored on disk. Optional integers use −1 on disk (documented in the
-// dataset's "missing" attribute); the in-memory types use std::optional.
-struct BurstRecord {
-  std::int32_t channel;
-  std::int32_t cycle;
-  double onset_s, offset_s, duration_s, area, intensity, normalized_intensity, peak,
-      median_frequency_hz;
-  std::uint8_t open, open_onset;
-};
-
-struct PhaseLagRecord {
-  double s_m, s_svl;
-  std::int32_t side;  // 0 left, 1 right
-  std::int32_t n_cycles;
-  double measured_mean, measured_sd, predicted_rft, predicted_dem;  // NaN where absent
-};
 
 class TypeHandle {
  public:
@@ -81,74 +56,232 @@ class TypeHandle {
   hid_t id_;
 };
 
-#define SCINCUS_MEMBER(type_id, record, member, h5type) \
-  H5Tinsert(type_id, #member, offsetof(record, member), h5type)
+template <class Pointer>
+struct MemberOf;
+template <class Record, class Member>
+struct MemberOf<Member Record::*> {
+  using type = Member;
+};
+template <class Pointer>
+using member_t = typename MemberOf<Pointer>::type;
 
-hid_t burst_type() {
-  hid_t t = H5Tcreate(H5T_COMPOUND, sizeof(BurstRecord));
-  SCINCUS_MEMBER(t, BurstRecord, channel, H5T_NATIVE_INT32);
-  SCINCUS_MEMBER(t, BurstRecord, cycle, H5T_NATIVE_INT32);
-  SCINCUS_MEMBER(t, BurstRecord, onset_s, H5T_NATIVE_DOUBLE);
-  SCINCUS_MEMBER(t, BurstRecord, offset_s, H5T_NATIVE_DOUBLE);
-  SCINCUS_MEMBER(t, BurstRecord, duration_s, H5T_NATIVE_DOUBLE);
-  SCINCUS_MEMBER(t, BurstRecord, area, H5T_NATIVE_DOUBLE);
-  SCINCUS_MEMBER(t, BurstRecord, intensity, H5T_NATIVE_DOUBLE);
-  SCINCUS_MEMBER(t, BurstRecord, normalized_intensity, H5T_NATIVE_DOUBLE);
-  SCINCUS_MEMBER(t, BurstRecord, peak, H5T_NATIVE_DOUBLE);
-  SCINCUS_MEMBER(t, BurstRecord, median_frequency_hz, H5T_NATIVE_DOUBLE);
-  SCINCUS_MEMBER(t, BurstRecord, open, H5T_NATIVE_UINT8);
-  SCINCUS_MEMBER(t, BurstRecord, open_onset, H5T_NATIVE_UINT8);
-  return t;
+// --- Records stored as attributes of one group (/meta, /xray, /kinematics) ---
+
+void put_attribute(Hdf5File& file, const std::string& group, const FieldInfo& f,
+                   const std::string& value) {
+  file.write_attribute(group, f.key, value);
+}
+void put_attribute(Hdf5File& file, const std::string& group, const FieldInfo& f, double value) {
+  file.write_attribute(group, f.key, value);
+}
+void put_attribute(Hdf5File& file, const std::string& group, const FieldInfo& f, int value) {
+  file.write_attribute(group, f.key, std::int64_t(value));
+}
+void put_attribute(Hdf5File& file, const std::string& group, const FieldInfo& f,
+                   const Estimate& value) {
+  file.write_attribute(group, f.key, value.value);
+  file.write_attribute(group, std::string(f.key) + "_se", value.se);
 }
 
-hid_t phase_lag_type() {
-  hid_t t = H5Tcreate(H5T_COMPOUND, sizeof(PhaseLagRecord));
-  SCINCUS_MEMBER(t, PhaseLagRecord, s_m, H5T_NATIVE_DOUBLE);
-  SCINCUS_MEMBER(t, PhaseLagRecord, s_svl, H5T_NATIVE_DOUBLE);
-  SCINCUS_MEMBER(t, PhaseLagRecord, side, H5T_NATIVE_INT32);
-  SCINCUS_MEMBER(t, PhaseLagRecord, n_cycles, H5T_NATIVE_INT32);
-  SCINCUS_MEMBER(t, PhaseLagRecord, measured_mean, H5T_NATIVE_DOUBLE);
-  SCINCUS_MEMBER(t, PhaseLagRecord, measured_sd, H5T_NATIVE_DOUBLE);
-  SCINCUS_MEMBER(t, PhaseLagRecord, predicted_rft, H5T_NATIVE_DOUBLE);
-  SCINCUS_MEMBER(t, PhaseLagRecord, predicted_dem, H5T_NATIVE_DOUBLE);
-  return t;
+// An absent attribute leaves the record's default (NaN, 0 or empty) unless the field is required.
+std::optional<double> number_attribute(const Hdf5File& file, const std::string& group,
+                                       const FieldInfo& f, const std::string& name) {
+  auto value = file.read_double_attribute(group, name);
+  if (!value && f.required) {
+    throw InputError(file.name(), group + "@" + name, "missing", "attribute required");
+  }
+  return value;
 }
-#undef SCINCUS_MEMBER
+void get_attribute(const Hdf5File& file, const std::string& group, const FieldInfo& f,
+                   std::string& value) {
+  if (auto text = file.read_string_attribute(group, f.key)) value = *text;
+}
+void get_attribute(const Hdf5File& file, const std::string& group, const FieldInfo& f,
+                   double& value) {
+  if (auto number = number_attribute(file, group, f, f.key)) value = *number;
+}
+void get_attribute(const Hdf5File& file, const std::string& group, const FieldInfo& f, int& value) {
+  const auto number = number_attribute(file, group, f, f.key);
+  if (!number) return;
+  if (!(*number >= 0 && *number <= double(std::numeric_limits<int>::max())) ||
+      *number != std::floor(*number)) {
+    throw InputError(file.name(), group + "@" + f.key, format_value(*number),
+                     "a whole number from 0 to " + std::to_string(std::numeric_limits<int>::max()));
+  }
+  value = int(*number);
+}
+void get_attribute(const Hdf5File& file, const std::string& group, const FieldInfo& f,
+                   Estimate& value) {
+  if (auto number = number_attribute(file, group, f, f.key)) value.value = *number;
+  if (auto se = file.read_double_attribute(group, std::string(f.key) + "_se")) value.se = *se;
+}
 
 template <class Record>
-void write_compound(Hdf5File& file, const std::string& path, hid_t type,
-                    const std::vector<Record>& records, const std::string& units) {
+void write_record(Hdf5File& file, const std::string& group, const Record& record) {
+  file.ensure_group(group);
+  Record::visit_fields(
+      [&](const FieldInfo& f, auto member) { put_attribute(file, group, f, record.*member); });
+}
+
+template <class Record>
+Record read_record(const Hdf5File& file, const std::string& group) {
+  Record record;
+  Record::visit_fields(
+      [&](const FieldInfo& f, auto member) { get_attribute(file, group, f, record.*member); });
+  return record;
+}
+
+// --- Records stored as rows of a compound table (/emg/bursts, /comparison/phase_lag) ---
+
+// How each member type is stored. Optional integers are −1 on disk and optional numbers NaN
+// (documented in the dataset's "missing" attribute); Side is 0 = left, 1 = right.
+template <class M>
+struct DiskMember;
+template <>
+struct DiskMember<int> {
+  using type = std::int32_t;
+  static hid_t h5() { return H5T_NATIVE_INT32; }
+  static type store(int v) { return v; }
+  static void load(type d, int& v) { v = d; }
+};
+template <>
+struct DiskMember<std::optional<int>> {
+  using type = std::int32_t;
+  static hid_t h5() { return H5T_NATIVE_INT32; }
+  static type store(const std::optional<int>& v) { return v.value_or(-1); }
+  static void load(type d, std::optional<int>& v) {
+    if (d >= 0) v = d;
+  }
+};
+template <>
+struct DiskMember<double> {
+  using type = double;
+  static hid_t h5() { return H5T_NATIVE_DOUBLE; }
+  static type store(double v) { return v; }
+  static void load(type d, double& v) { v = d; }
+};
+template <>
+struct DiskMember<std::optional<double>> {
+  using type = double;
+  static hid_t h5() { return H5T_NATIVE_DOUBLE; }
+  static type store(const std::optional<double>& v) { return v.value_or(kNaN); }
+  static void load(type d, std::optional<double>& v) {
+    if (std::isfinite(d)) v = d;
+  }
+};
+template <>
+struct DiskMember<bool> {
+  using type = std::uint8_t;
+  static hid_t h5() { return H5T_NATIVE_UINT8; }
+  static type store(bool v) { return v ? 1 : 0; }
+  static void load(type d, bool& v) { v = d != 0; }
+};
+template <>
+struct DiskMember<Side> {
+  using type = std::int32_t;
+  static hid_t h5() { return H5T_NATIVE_INT32; }
+  static type store(Side v) { return v == Side::left ? 0 : 1; }
+  static void load(type d, Side& v) { v = d == 0 ? Side::left : Side::right; }
+};
+
+// Members at their natural alignment, as a C struct of the disk types would lay them out, so that
+// the files match those written before the layout was derived from the field list.
+struct TableLayout {
+  std::vector<std::size_t> offsets;
+  std::size_t row_bytes = 0;
+  std::string units;  // "key: unit; ..." for the dataset's units attribute
+};
+
+template <class Row>
+TableLayout table_layout() {
+  TableLayout layout;
+  std::size_t end = 0, alignment = 1;
+  Row::visit_fields([&](const FieldInfo& f, auto member) {
+    const std::size_t size = sizeof(typename DiskMember<member_t<decltype(member)>>::type);
+    end = (end + size - 1) / size * size;
+    layout.offsets.push_back(end);
+    end += size;
+    alignment = std::max(alignment, size);
+    if (*f.unit)
+      layout.units += (layout.units.empty() ? "" : "; ") + std::string(f.key) + ": " + f.unit;
+  });
+  layout.row_bytes = (end + alignment - 1) / alignment * alignment;
+  return layout;
+}
+
+template <class Row>
+hid_t table_type(const TableLayout& layout) {
+  const hid_t type = H5Tcreate(H5T_COMPOUND, layout.row_bytes);
+  std::size_t k = 0;
+  Row::visit_fields([&](const FieldInfo& f, auto member) {
+    H5Tinsert(type, f.key, layout.offsets[k++], DiskMember<member_t<decltype(member)>>::h5());
+  });
+  return type;
+}
+
+template <class Row>
+void write_table(Hdf5File& file, const std::string& path, const std::vector<Row>& rows) {
+  const TableLayout layout = table_layout<Row>();
+  std::vector<unsigned char> bytes(rows.size() * layout.row_bytes);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    std::size_t k = 0;
+    Row::visit_fields([&](const FieldInfo&, auto member) {
+      const auto stored = DiskMember<member_t<decltype(member)>>::store(rows[i].*member);
+      std::memcpy(bytes.data() + i * layout.row_bytes + layout.offsets[k++], &stored,
+                  sizeof stored);
+    });
+  }
+  TypeHandle type(table_type<Row>(layout));
   const auto slash = path.find_last_of('/');
   file.ensure_group(slash == 0 ? "/" : path.substr(0, slash));
   const hid_t handle = hid_t(file.raw_handle());
   if (file.exists(path)) H5Ldelete(handle, path.c_str(), H5P_DEFAULT);
-  hsize_t count = records.size();
+  hsize_t count = rows.size();
   const hid_t space = H5Screate_simple(1, &count, nullptr);
   const hid_t dataset =
-      H5Dcreate2(handle, path.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  const bool ok = dataset >= 0 && (count == 0 || H5Dwrite(dataset, type, H5S_ALL, H5S_ALL,
-                                                          H5P_DEFAULT, records.data()) >= 0);
+      H5Dcreate2(handle, path.c_str(), type.get(), space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  const bool ok = dataset >= 0 && (count == 0 || H5Dwrite(dataset, type.get(), H5S_ALL, H5S_ALL,
+                                                          H5P_DEFAULT, bytes.data()) >= 0);
   if (dataset >= 0) H5Dclose(dataset);
   H5Sclose(space);
-  if (!ok) throw OutputError(file.name(), path + ": cannot write table (disk full or not writable?)");
-  file.write_attribute(path, "units", units);
+  if (!ok)
+    throw OutputError(file.name(), path + ": cannot write table (disk full or not writable?)");
+  file.write_attribute(path, "units", layout.units);
 }
 
-template <class Record>
-std::vector<Record> read_compound(const Hdf5File& file, const std::string& path, hid_t type) {
+template <class Row>
+std::vector<Row> read_table(const Hdf5File& file, const std::string& path) {
   const DatasetInfo description = file.info(path);
   if (description.kind != DatasetInfo::Kind::compound || description.dims.size() != 1) {
     throw InputError(file.name(), path, "", "expected a one-dimensional compound table");
   }
-  std::vector<Record> records(description.dims[0]);
+  const TableLayout layout = table_layout<Row>();
+  const std::size_t count = description.dims[0];
+  if (count > kMaxTableRows) {
+    throw InputError(file.name(), path, std::to_string(count) + " rows",
+                     "at most " + std::to_string(kMaxTableRows));
+  }
+  std::vector<unsigned char> bytes(count * layout.row_bytes);
+  TypeHandle type(table_type<Row>(layout));
   const hid_t dataset = H5Dopen2(hid_t(file.raw_handle()), path.c_str(), H5P_DEFAULT);
   // HDF5 converts by member name, so a table written by another tool with the same member names
   // (in any order) reads; a missing member makes the read fail and is reported.
-  const bool ok = dataset >= 0 && (records.empty() || H5Dread(dataset, type, H5S_ALL, H5S_ALL,
-                                                              H5P_DEFAULT, records.data()) >= 0);
+  const bool ok = dataset >= 0 && (count == 0 || H5Dread(dataset, type.get(), H5S_ALL, H5S_ALL,
+                                                         H5P_DEFAULT, bytes.data()) >= 0);
   if (dataset >= 0) H5Dclose(dataset);
   if (!ok) throw InputError(file.name(), path, "", "table members do not match the schema");
-  return records;
+  std::vector<Row> rows(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    std::size_t k = 0;
+    Row::visit_fields([&](const FieldInfo&, auto member) {
+      using Disk = DiskMember<member_t<decltype(member)>>;
+      typename Disk::type stored;
+      std::memcpy(&stored, bytes.data() + i * layout.row_bytes + layout.offsets[k++],
+                  sizeof stored);
+      Disk::load(stored, rows[i].*member);
+    });
+  }
+  return rows;
 }
 
 }  // namespace
@@ -173,52 +306,21 @@ Hdf5File open_trial(const std::filesystem::path& path) {
 }
 
 void write_meta(Hdf5File& file, const TrialMeta& meta) {
-  file.ensure_group(tp::kMeta);
-  file.write_attribute(tp::kMeta, "animal", meta.animal);
-  file.write_attribute(tp::kMeta, "trial", meta.trial);
-  file.write_attribute(tp::kMeta, "date", meta.date);
-  file.write_attribute(tp::kMeta, "svl_m", meta.svl_m);
-  file.write_attribute(tp::kMeta, "body_length_m", meta.body_length_m);
-  file.write_attribute(tp::kMeta, "medium", meta.medium);
-  file.write_attribute(tp::kMeta, "depth_m", meta.depth_m);
-  file.write_attribute(tp::kMeta, "notes", meta.notes);
+  write_record(file, tp::kMeta, meta);
 }
 
 TrialMeta read_meta(const Hdf5File& file) {
-  if (!file.exists(tp::kMeta)) throw InputError(file.name(), tp::kMeta, "missing", "group required");
-  TrialMeta meta;
-  meta.animal = string_attribute_or_empty(file, tp::kMeta, "animal");
-  meta.trial = string_attribute_or_empty(file, tp::kMeta, "trial");
-  meta.date = string_attribute_or_empty(file, tp::kMeta, "date");
-  meta.svl_m = attribute_or_nan(file, tp::kMeta, "svl_m");
-  meta.body_length_m = attribute_or_nan(file, tp::kMeta, "body_length_m");
-  meta.medium = string_attribute_or_empty(file, tp::kMeta, "medium");
-  meta.depth_m = attribute_or_nan(file, tp::kMeta, "depth_m");
-  meta.notes = string_attribute_or_empty(file, tp::kMeta, "notes");
-  return meta;
+  if (!file.exists(tp::kMeta))
+    throw InputError(file.name(), tp::kMeta, "missing", "group required");
+  return read_record<TrialMeta>(file, tp::kMeta);
 }
 
 void write_xray(Hdf5File& file, const XrayInfo& xray) {
-  file.ensure_group(tp::kXray);
-  file.write_attribute(tp::kXray, "source_path", xray.source_path);
-  file.write_attribute(tp::kXray, "fps", xray.fps);
-  file.write_attribute(tp::kXray, "px_per_m", xray.px_per_m);
-  file.write_attribute(tp::kXray, "frame_count", std::int64_t(xray.frame_count));
-  file.write_attribute(tp::kXray, "width", std::int64_t(xray.width));
-  file.write_attribute(tp::kXray, "height", std::int64_t(xray.height));
-  file.write_attribute(tp::kXray, "time_offset_s", xray.time_offset_s);
+  write_record(file, tp::kXray, xray);
 }
 
 XrayInfo read_xray(const Hdf5File& file) {
-  XrayInfo xray;
-  xray.source_path = string_attribute_or_empty(file, tp::kXray, "source_path");
-  xray.fps = required_attribute(file, tp::kXray, "fps");
-  xray.px_per_m = required_attribute(file, tp::kXray, "px_per_m");
-  xray.frame_count = int(attribute_or_nan(file, tp::kXray, "frame_count"));
-  xray.width = int(file.read_double_attribute(tp::kXray, "width").value_or(0));
-  xray.height = int(file.read_double_attribute(tp::kXray, "height").value_or(0));
-  xray.time_offset_s = file.read_double_attribute(tp::kXray, "time_offset_s").value_or(0.0);
-  return xray;
+  return read_record<XrayInfo>(file, tp::kXray);
 }
 
 void write_tracks(Hdf5File& file, const MarkerTracks& tracks) {
@@ -283,35 +385,14 @@ MarkerTracks read_tracks(const Hdf5File& file) {
 }
 
 void write_wave(Hdf5File& file, const WaveParameters& wave) {
-  file.ensure_group(tp::kKinematics);
-  write_estimate(file, tp::kKinematics, "A_m", wave.amplitude_m);
-  write_estimate(file, tp::kKinematics, "lambda_m", wave.lambda_m);
-  write_estimate(file, tp::kKinematics, "f_hz", wave.f_hz);
-  write_estimate(file, tp::kKinematics, "v_w_m_s", wave.v_w_m_s);
-  write_estimate(file, tp::kKinematics, "v_x_m_s", wave.v_x_m_s);
-  write_estimate(file, tp::kKinematics, "eta", wave.eta);
-  write_estimate(file, tp::kKinematics, "a_over_lambda", wave.a_over_lambda);
-  file.write_attribute(tp::kKinematics, "r2", wave.r2);
-  file.write_attribute(tp::kKinematics, "frames", std::int64_t(wave.frames));
-  file.write_attribute(tp::kKinematics, "markers", std::int64_t(wave.markers));
+  write_record(file, tp::kKinematics, wave);
 }
 
 WaveParameters read_wave(const Hdf5File& file) {
   if (!file.has_attribute(tp::kKinematics, "f_hz")) {
     throw InputError(file.name(), "/kinematics@f_hz", "missing", "run `scincus wave` first");
   }
-  WaveParameters wave;
-  wave.amplitude_m = read_estimate(file, tp::kKinematics, "A_m");
-  wave.lambda_m = read_estimate(file, tp::kKinematics, "lambda_m");
-  wave.f_hz = read_estimate(file, tp::kKinematics, "f_hz");
-  wave.v_w_m_s = read_estimate(file, tp::kKinematics, "v_w_m_s");
-  wave.v_x_m_s = read_estimate(file, tp::kKinematics, "v_x_m_s");
-  wave.eta = read_estimate(file, tp::kKinematics, "eta");
-  wave.a_over_lambda = read_estimate(file, tp::kKinematics, "a_over_lambda");
-  wave.r2 = attribute_or_nan(file, tp::kKinematics, "r2");
-  wave.frames = int(file.read_double_attribute(tp::kKinematics, "frames").value_or(0));
-  wave.markers = int(file.read_double_attribute(tp::kKinematics, "markers").value_or(0));
-  return wave;
+  return read_record<WaveParameters>(file, tp::kKinematics);
 }
 
 void write_field(Hdf5File& file, const std::string& group, const Field& field) {
@@ -337,16 +418,16 @@ Field read_field(const Hdf5File& file, const std::string& group, const std::stri
   field.times_s = file.read_doubles(group + "/times_s", 1);
   require_dims(file, path, dims, 0, field.times_s.size(), "length of times_s");
   require_dims(file, path, dims, 1, field.positions_s_m.size(), "length of positions_s");
-  field.values = Eigen::Map<const RowMatrix>(values.data(), Eigen::Index(dims[0]),
-                                             Eigen::Index(dims[1]));
+  field.values =
+      Eigen::Map<const RowMatrix>(values.data(), Eigen::Index(dims[0]), Eigen::Index(dims[1]));
   return field;
 }
 
 void write_emg(Hdf5File& file, const EmgRecording& recording) {
-  file.write_doubles(tp::kEmgRaw, recording.samples.data(),
-                     {std::uint64_t(recording.samples.rows()),
-                      std::uint64_t(recording.samples.cols())},
-                     recording.units);
+  file.write_doubles(
+      tp::kEmgRaw, recording.samples.data(),
+      {std::uint64_t(recording.samples.rows()), std::uint64_t(recording.samples.cols())},
+      recording.units);
   file.write_attribute(tp::kEmgRaw, "fs_hz", recording.fs_hz);
   file.write_attribute(tp::kEmgRaw, "time_offset_s", recording.time_offset_s);
   std::vector<std::string> names, sides;
@@ -402,70 +483,23 @@ EmgRecording read_emg(const Hdf5File& file) {
 }
 
 void write_bursts(Hdf5File& file, const BurstTable& bursts, const std::string& path) {
-  std::vector<BurstRecord> records;
-  for (const auto& b : bursts) {
-    records.push_back({b.channel, b.cycle.value_or(-1), b.onset_s, b.offset_s, b.duration_s,
-                       b.area, b.intensity, b.normalized_intensity, b.peak, b.median_frequency_hz,
-                       std::uint8_t(b.open), std::uint8_t(b.open_onset)});
-  }
-  TypeHandle type(burst_type());
-  write_compound(file, path, type.get(), records,
-                 "onset_s/offset_s/duration_s: s; area: signal units * s; intensity, peak: "
-                 "signal units; normalized_intensity: 1; median_frequency_hz: Hz");
+  write_table(file, path, bursts);
   file.write_attribute(path, "missing", std::string("cycle = -1 where not assigned"));
 }
 
 BurstTable read_bursts(const Hdf5File& file, const std::string& path) {
-  TypeHandle type(burst_type());
-  BurstTable bursts;
-  for (const auto& r : read_compound<BurstRecord>(file, path, type.get())) {
-    core::Burst b;
-    b.channel = r.channel;
-    if (r.cycle >= 0) b.cycle = r.cycle;
-    b.onset_s = r.onset_s;
-    b.offset_s = r.offset_s;
-    b.duration_s = r.duration_s;
-    b.area = r.area;
-    b.intensity = r.intensity;
-    b.normalized_intensity = r.normalized_intensity;
-    b.peak = r.peak;
-    b.median_frequency_hz = r.median_frequency_hz;
-    b.open = r.open != 0;
-    b.open_onset = r.open_onset != 0;
-    bursts.push_back(b);
-  }
-  return bursts;
+  return read_table<Burst>(file, path);
 }
 
 void write_phase_lags(Hdf5File& file, const PhaseLagTable& table, const std::string& path) {
-  std::vector<PhaseLagRecord> records;
-  for (const auto& row : table) {
-    records.push_back({row.s_m, row.s_svl, row.side == Side::left ? 0 : 1, row.n_cycles,
-                       row.measured_mean, row.measured_sd, row.predicted_rft.value_or(kNaN),
-                       row.predicted_dem.value_or(kNaN)});
-  }
-  TypeHandle type(phase_lag_type());
-  write_compound(file, path, type.get(), records,
-                 "s_m: m; s_svl: SVL; lags: cycles, (t_onset - t_max_convex)/T in (-0.5, 0.5]");
+  write_table(file, path, table);
   file.write_attribute(path, "side_encoding", std::string("0 = left, 1 = right"));
+  file.write_attribute(path, "missing",
+                       std::string("predicted_rft, predicted_dem = NaN where absent"));
 }
 
 PhaseLagTable read_phase_lags(const Hdf5File& file, const std::string& path) {
-  TypeHandle type(phase_lag_type());
-  PhaseLagTable table;
-  for (const auto& r : read_compound<PhaseLagRecord>(file, path, type.get())) {
-    PhaseLagRow row;
-    row.s_m = r.s_m;
-    row.s_svl = r.s_svl;
-    row.side = r.side == 0 ? Side::left : Side::right;
-    row.n_cycles = r.n_cycles;
-    row.measured_mean = r.measured_mean;
-    row.measured_sd = r.measured_sd;
-    if (std::isfinite(r.predicted_rft)) row.predicted_rft = r.predicted_rft;
-    if (std::isfinite(r.predicted_dem)) row.predicted_dem = r.predicted_dem;
-    table.push_back(row);
-  }
-  return table;
+  return read_table<PhaseLagRow>(file, path);
 }
 
 std::vector<std::string> check_trial_schema(const Hdf5File& file) {

@@ -1,6 +1,8 @@
 // scincus.track, fit_wave, curvature, segment_angles: the tracking module's steps on a video
 // source or on MarkerTracks. Settings are the options structs' visit() fields as keywords.
+#include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 
 #include "core/error.hpp"
@@ -23,13 +25,44 @@ struct TrackResult {
   bool snout_known = false;
 };
 
+// A numpy array frames x height x width as the reader's in-memory source: uint8 and uint16 are
+// read in place (a non-contiguous array is made contiguous first); any other real dtype is
+// converted to float32, whose values must lie in [0, 1].
+tracking::FrameStack frame_stack(const py::array& frames, py::array& keep) {
+  if (frames.ndim() != 3) {
+    throw core::InputError("frames", "shape", std::to_string(frames.ndim()) + " dimensions",
+                           "frames x height x width");
+  }
+  const auto kind = frames.dtype().kind();
+  tracking::FrameStack stack;
+  if (frames.dtype().is(py::dtype::of<std::uint8_t>())) {
+    keep = py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>::ensure(frames);
+    stack.depth = CV_8U;
+  } else if (frames.dtype().is(py::dtype::of<std::uint16_t>())) {
+    keep = py::array_t<std::uint16_t, py::array::c_style | py::array::forcecast>::ensure(frames);
+    stack.depth = CV_16U;
+  } else if (kind == 'f' || kind == 'i' || kind == 'u') {
+    keep = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(frames);
+    stack.depth = CV_32F;
+  } else {
+    throw py::type_error("track(): frames of dtype " + py::str(frames.dtype()).cast<std::string>() +
+                         ": expected uint8, uint16 or floats in [0, 1]");
+  }
+  stack.data = keep.data();
+  stack.frames = long(keep.shape(0));
+  stack.height = long(keep.shape(1));
+  stack.width = long(keep.shape(2));
+  return stack;
+}
+
 TrackResult track(const py::object& source, double fps, double px_per_mm,
                   const py::object& seeds_px, const py::kwargs& kwargs) {
-  if (!py::isinstance<py::str>(source) &&
+  const bool in_memory = py::isinstance<py::array>(source);
+  if (!in_memory && !py::isinstance<py::str>(source) &&
       !py::isinstance(source, py::module_::import("pathlib").attr("PurePath"))) {
     throw py::type_error(
-        "track(): the source is a path (a video file, a folder of images or a printf pattern); "
-        "frames held as arrays are not read yet: save them as an image folder");
+        "track(): the source is a path (a video file, a folder of images or a printf pattern) "
+        "or a numpy array of frames (frames x height x width)");
   }
   // The command line's checks, with its messages.
   if (!(fps > 0)) throw core::InputError("", "--fps", core::format_value(fps), "positive");
@@ -46,10 +79,16 @@ TrackResult track(const py::object& source, double fps, double px_per_mm,
     for (Eigen::Index j = 0; j < seeds.rows(); ++j)
       options.seeds_px.emplace_back(seeds(j, 0), seeds(j, 1));
   }
-  const std::filesystem::path path = py::str(source).cast<std::string>();
+  py::array pixels;  // holds the frames (or their contiguous copy) while the GIL is released
+  std::unique_ptr<tracking::VideoReader> reader;
+  if (in_memory) {
+    reader = std::make_unique<tracking::VideoReader>(frame_stack(source.cast<py::array>(), pixels));
+  } else {
+    reader = std::make_unique<tracking::VideoReader>(
+        std::filesystem::path(py::str(source).cast<std::string>()));
+  }
   py::gil_scoped_release release;
-  tracking::VideoReader reader(path);
-  auto video = tracking::track_video(reader, options);
+  auto video = tracking::track_video(*reader, options);
   TrackResult result;
   result.tracks = tracking::to_lab_frame(video.tracks, fps, px_per_mm * 1e3);
   result.pixels = std::move(video.tracks);
@@ -159,8 +198,10 @@ void register_tracking(py::module_& m) {
 
   const std::string track_doc =
       "track(source, fps, px_per_mm, seeds_px=None, **settings)\n\nMarkers of an x-ray video "
-      "(a video file, a folder of images or a printf pattern), found, localized and linked: the "
-      "`scincus track` step. seeds_px: markers x 2 first-frame positions (their order is "
+      "(a video file, a folder of images, a printf pattern, or a numpy array frames x height x "
+      "width: uint8 and uint16 read in place, other real dtypes as float32 in [0, 1]), found, "
+      "localized and linked: the `scincus track` step. seeds_px: markers x 2 first-frame positions "
+      "(their order is "
       "kept).\n\nSettings ([tracking] TOML keys, defaults):\n" +
       settings_doc<tracking::VideoTrackingOptions>();
   m.def("track", &track, py::arg("source"), py::arg("fps"), py::arg("px_per_mm"),

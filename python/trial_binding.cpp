@@ -3,6 +3,7 @@
 // units in the names (SI) or, where a group carries them, in a `units` attribute.
 #include <filesystem>
 #include <string>
+#include <type_traits>
 #include <utility>
 
 #include "core/trial_file.hpp"
@@ -166,33 +167,62 @@ std::optional<core::Side> side_from(const py::handle& value, const char* name) {
   return side;
 }
 
+// Python attributes for every field a record lists (core/record_fields.hpp).
+template <class Record>
+void def_fields(py::class_<Record>& c) {
+  Record::visit_fields([&](const core::FieldInfo& f, auto member) {
+    c.def_readwrite(f.python_name(), member, f.doc);
+  });
+}
+
+// One read-only column per field of a table's rows: a numpy view for numbers and flags, a copy
+// with NaN or None where a value is optional, a list of "left"/"right" for sides.
+template <class Row>
+void def_columns(py::class_<std::vector<Row>>& c) {
+  Row::visit_fields([&](const core::FieldInfo& f, auto member) {
+    using M = std::decay_t<decltype(std::declval<Row>().*member)>;
+    c.def_property_readonly(
+        f.python_name(),
+        [member](py::object self) {
+          const auto& rows = self.cast<const std::vector<Row>&>();
+          py::object column;
+          if constexpr (std::is_arithmetic_v<M>) {
+            column = column_view(rows, member, self);
+          } else if constexpr (std::is_same_v<M, std::optional<double>>) {
+            py::array_t<double> values(py::ssize_t(rows.size()));
+            auto v = values.mutable_unchecked<1>();
+            for (std::size_t i = 0; i < rows.size(); ++i)
+              v(py::ssize_t(i)) = (rows[i].*member).value_or(std::nan(""));
+            column = values;
+          } else {
+            py::list values;
+            for (const auto& row : rows) {
+              if constexpr (std::is_same_v<M, core::Side>) {
+                values.append(side_object(row.*member));
+              } else {
+                values.append(py::cast(row.*member));
+              }
+            }
+            column = values;
+          }
+          return column;
+        },
+        f.doc);
+  });
+}
+
 void register_trial(py::module_& m) {
   py::class_<core::TrialMeta> meta(m, "TrialMeta", "/meta: the animal and the trial.");
-  meta.def(py::init<>())
-      .def_readwrite("animal", &core::TrialMeta::animal)
-      .def_readwrite("trial", &core::TrialMeta::trial)
-      .def_readwrite("date", &core::TrialMeta::date)
-      .def_readwrite("svl_m", &core::TrialMeta::svl_m, "snout-vent length, m")
-      .def_readwrite("body_length_m", &core::TrialMeta::body_length_m)
-      .def_readwrite("medium", &core::TrialMeta::medium)
-      .def_readwrite("depth_m", &core::TrialMeta::depth_m)
-      .def_readwrite("notes", &core::TrialMeta::notes)
-      .def("__repr__", [](const core::TrialMeta& o) {
-        return describe(o, "TrialMeta", {"animal", "trial", "svl_m", "body_length_m", "medium"});
-      });
+  def_fields(meta);
+  meta.def(py::init<>()).def("__repr__", [](const core::TrialMeta& o) {
+    return describe(o, "TrialMeta", {"animal", "trial", "svl_m", "body_length_m", "medium"});
+  });
 
-  py::class_<core::XrayInfo>(m, "XrayInfo", "/xray: the x-ray recording.")
-      .def(py::init<>())
-      .def_readwrite("source_path", &core::XrayInfo::source_path)
-      .def_readwrite("fps", &core::XrayInfo::fps)
-      .def_readwrite("px_per_m", &core::XrayInfo::px_per_m)
-      .def_readwrite("frame_count", &core::XrayInfo::frame_count)
-      .def_readwrite("width", &core::XrayInfo::width)
-      .def_readwrite("height", &core::XrayInfo::height)
-      .def_readwrite("time_offset_s", &core::XrayInfo::time_offset_s)
-      .def("__repr__", [](const core::XrayInfo& o) {
-        return describe(o, "XrayInfo", {"source_path", "fps", "px_per_m", "frame_count"});
-      });
+  py::class_<core::XrayInfo> xray(m, "XrayInfo", "/xray: the x-ray recording.");
+  def_fields(xray);
+  xray.def(py::init<>()).def("__repr__", [](const core::XrayInfo& o) {
+    return describe(o, "XrayInfo", {"source_path", "fps", "px_per_m", "frame_count"});
+  });
 
   py::class_<core::MarkerTracks> tracks(
       m, "MarkerTracks",
@@ -241,25 +271,15 @@ void register_trial(py::module_& m) {
                ", se=" + py::repr(py::float_(e.se)).cast<std::string>() + ")";
       });
 
-  py::class_<core::WaveParameters>(
+  py::class_<core::WaveParameters> wave(
       m, "WaveParameters",
       "/kinematics: the travelling wave y = A sin(2 pi/lambda (x + v_w t)), SI, with standard "
-      "errors.")
-      .def(py::init<>())
-      .def_readwrite("amplitude_m", &core::WaveParameters::amplitude_m)
-      .def_readwrite("lambda_m", &core::WaveParameters::lambda_m)
-      .def_readwrite("f_hz", &core::WaveParameters::f_hz)
-      .def_readwrite("v_w_m_s", &core::WaveParameters::v_w_m_s)
-      .def_readwrite("v_x_m_s", &core::WaveParameters::v_x_m_s)
-      .def_readwrite("eta", &core::WaveParameters::eta)
-      .def_readwrite("a_over_lambda", &core::WaveParameters::a_over_lambda)
-      .def_readwrite("r2", &core::WaveParameters::r2)
-      .def_readwrite("frames", &core::WaveParameters::frames)
-      .def_readwrite("markers", &core::WaveParameters::markers)
-      .def("__repr__", [](const core::WaveParameters& o) {
-        return describe(o, "WaveParameters",
-                        {"amplitude_m", "lambda_m", "f_hz", "v_x_m_s", "eta", "r2"});
-      });
+      "errors.");
+  def_fields(wave);
+  wave.def(py::init<>()).def("__repr__", [](const core::WaveParameters& o) {
+    return describe(o, "WaveParameters",
+                    {"amplitude_m", "lambda_m", "f_hz", "v_x_m_s", "eta", "r2"});
+  });
 
   py::class_<core::Field> field(
       m, "Field", "A field over time (rows) and body position (columns), e.g. curvature.");
@@ -319,23 +339,11 @@ void register_trial(py::module_& m) {
       });
   matrix_property(emg, "samples", &core::EmgRecording::samples, "channels x samples");
 
-  py::class_<core::Burst>(m, "Burst", "One muscle burst (times on the trial clock, s).")
-      .def(py::init<>())
-      .def_readwrite("channel", &core::Burst::channel)
-      .def_readwrite("cycle", &core::Burst::cycle)
-      .def_readwrite("onset_s", &core::Burst::onset_s)
-      .def_readwrite("offset_s", &core::Burst::offset_s)
-      .def_readwrite("duration_s", &core::Burst::duration_s)
-      .def_readwrite("area", &core::Burst::area)
-      .def_readwrite("intensity", &core::Burst::intensity)
-      .def_readwrite("normalized_intensity", &core::Burst::normalized_intensity)
-      .def_readwrite("peak", &core::Burst::peak)
-      .def_readwrite("median_frequency_hz", &core::Burst::median_frequency_hz)
-      .def_readwrite("open", &core::Burst::open)
-      .def_readwrite("open_onset", &core::Burst::open_onset)
-      .def("__repr__", [](const core::Burst& o) {
-        return describe(o, "Burst", {"channel", "onset_s", "offset_s", "intensity", "open"});
-      });
+  py::class_<core::Burst> burst(m, "Burst", "One muscle burst (times on the trial clock, s).");
+  def_fields(burst);
+  burst.def(py::init<>()).def("__repr__", [](const core::Burst& o) {
+    return describe(o, "Burst", {"channel", "onset_s", "offset_s", "intensity", "open"});
+  });
 
   py::class_<core::BurstTable> bursts(
       m, "BurstTable",
@@ -353,22 +361,7 @@ void register_trial(py::module_& m) {
       .def("__repr__", [](const core::BurstTable& t) {
         return "BurstTable(" + std::to_string(t.size()) + " bursts)";
       });
-  auto burst_column = [&](const char* name, auto member) {
-    bursts.def_property_readonly(name, [member](py::object self) {
-      return column_view(self.cast<const core::BurstTable&>(), member, self);
-    });
-  };
-  burst_column("channel", &core::Burst::channel);
-  burst_column("onset_s", &core::Burst::onset_s);
-  burst_column("offset_s", &core::Burst::offset_s);
-  burst_column("duration_s", &core::Burst::duration_s);
-  burst_column("area", &core::Burst::area);
-  burst_column("intensity", &core::Burst::intensity);
-  burst_column("normalized_intensity", &core::Burst::normalized_intensity);
-  burst_column("peak", &core::Burst::peak);
-  burst_column("median_frequency_hz", &core::Burst::median_frequency_hz);
-  burst_column("open", &core::Burst::open);
-  burst_column("open_onset", &core::Burst::open_onset);
+  def_columns(bursts);
 
   py::class_<core::PhaseLagTable> lags(
       m, "PhaseLagTable",
@@ -376,41 +369,10 @@ void register_trial(py::module_& m) {
       "the predicted ones (NaN where absent).");
   lags.def(py::init<>())
       .def("__len__", [](const core::PhaseLagTable& t) { return t.size(); })
-      .def_property_readonly("side",
-                             [](const core::PhaseLagTable& t) {
-                               py::list sides;
-                               for (const auto& row : t) sides.append(side_object(row.side));
-                               return sides;
-                             })
-      .def_property_readonly("predicted_rft",
-                             [](const core::PhaseLagTable& t) {
-                               py::array_t<double> out(py::ssize_t(t.size()));
-                               auto v = out.mutable_unchecked<1>();
-                               for (std::size_t i = 0; i < t.size(); ++i)
-                                 v(py::ssize_t(i)) = t[i].predicted_rft.value_or(std::nan(""));
-                               return out;
-                             })
-      .def_property_readonly("predicted_dem",
-                             [](const core::PhaseLagTable& t) {
-                               py::array_t<double> out(py::ssize_t(t.size()));
-                               auto v = out.mutable_unchecked<1>();
-                               for (std::size_t i = 0; i < t.size(); ++i)
-                                 v(py::ssize_t(i)) = t[i].predicted_dem.value_or(std::nan(""));
-                               return out;
-                             })
       .def("__repr__", [](const core::PhaseLagTable& t) {
         return "PhaseLagTable(" + std::to_string(t.size()) + " positions)";
       });
-  auto lag_column = [&](const char* name, auto member) {
-    lags.def_property_readonly(name, [member](py::object self) {
-      return column_view(self.cast<const core::PhaseLagTable&>(), member, self);
-    });
-  };
-  lag_column("s_m", &core::PhaseLagRow::s_m);
-  lag_column("s_svl", &core::PhaseLagRow::s_svl);
-  lag_column("n_cycles", &core::PhaseLagRow::n_cycles);
-  lag_column("measured_mean", &core::PhaseLagRow::measured_mean);
-  lag_column("measured_sd", &core::PhaseLagRow::measured_sd);
+  def_columns(lags);
 
   py::class_<Trial>(m, "Trial", "A trial file's groups as objects; a group the file lacks is None.")
       .def(py::init<>())

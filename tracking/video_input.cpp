@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <limits>
 #include <set>
 
 #include <fmt/format.h>
@@ -147,10 +148,60 @@ VideoReader::VideoReader(const fs::path& source) : source_(source) {
   next_index_ = 0;
 }
 
+VideoReader::VideoReader(const FrameStack& frames)
+    : source_(frames.name.empty() ? "frames" : frames.name),
+      kind_(VideoKind::memory),
+      stack_(frames) {
+  const std::string name = source_.string();
+  if (frames.data == nullptr || frames.frames < 1 || frames.height < 1 || frames.width < 1) {
+    throw core::InputError(name, "shape",
+                           fmt::format("{} x {} x {}", frames.frames, frames.height, frames.width),
+                           "frames x height x width, each at least 1");
+  }
+  if (frames.height > std::numeric_limits<int>::max() ||
+      frames.width > std::numeric_limits<int>::max() ||
+      frames.frames > std::numeric_limits<int>::max()) {
+    throw core::InputError(name, "shape",
+                           fmt::format("{} x {} x {}", frames.frames, frames.height, frames.width),
+                           "each dimension below 2^31");
+  }
+  if (frames.depth != CV_8U && frames.depth != CV_16U && frames.depth != CV_32F) {
+    throw core::InputError(name, "pixel type", std::to_string(frames.depth),
+                           "8- or 16-bit unsigned integers, or 32-bit floats in [0, 1]");
+  }
+  if (frames.depth == CV_32F) {
+    // Detection assumes [0, 1] (as the integer sources are scaled); NaN is refused too.
+    const auto* pixels = static_cast<const float*>(frames.data);
+    const long per_frame = frames.height * frames.width;
+    for (long i = 0; i < frames.frames * per_frame; ++i) {
+      if (!(pixels[i] >= 0.0f && pixels[i] <= 1.0f)) {
+        throw core::InputError(name, fmt::format("frame {} pixel {}", i / per_frame, i % per_frame),
+                               core::format_value(double(pixels[i])), "from 0 to 1");
+      }
+    }
+  }
+  width_ = int(frames.width);
+  height_ = int(frames.height);
+  bit_depth_ = frames.depth == CV_8U ? 8 : frames.depth == CV_16U ? 16 : 32;
+  frame_count_hint_ = int(frames.frames);
+}
+
 bool VideoReader::read_raw(cv::Mat& grey) {
   if (!first_.empty()) {
     grey = first_;
     first_.release();
+    ++next_index_;
+    return true;
+  }
+  if (kind_ == VideoKind::memory) {
+    if (next_index_ >= frame_count_hint_) return false;
+    const std::size_t pixel_bytes = stack_.depth == CV_8U ? 1 : stack_.depth == CV_16U ? 2 : 4;
+    const auto* base =
+        static_cast<const unsigned char*>(stack_.data) +
+        std::size_t(next_index_) * std::size_t(height_) * std::size_t(width_) * pixel_bytes;
+    // A header over the caller's pixels: read() converts into its own frame, so nothing is
+    // written through it.
+    grey = cv::Mat(height_, width_, CV_MAKETYPE(stack_.depth, 1), const_cast<unsigned char*>(base));
     ++next_index_;
     return true;
   }
@@ -185,7 +236,11 @@ void VideoReader::check_size(const cv::Mat& grey, const std::string& where) cons
 bool VideoReader::read(cv::Mat& frame) {
   cv::Mat grey;
   if (!read_raw(grey)) return false;
-  grey.convertTo(frame, CV_32F, grey.depth() == CV_16U ? 1.0 / 65535.0 : 1.0 / 255.0);
+  if (grey.depth() == CV_32F) {
+    grey.copyTo(frame);
+  } else {
+    grey.convertTo(frame, CV_32F, grey.depth() == CV_16U ? 1.0 / 65535.0 : 1.0 / 255.0);
+  }
   return true;
 }
 
@@ -194,6 +249,8 @@ bool VideoReader::read_8bit(cv::Mat& frame) {
   if (!read_raw(grey)) return false;
   if (grey.depth() == CV_16U) {
     grey.convertTo(frame, CV_8U, 1.0 / 257.0);
+  } else if (grey.depth() == CV_32F) {
+    grey.convertTo(frame, CV_8U, 255.0);
   } else {
     frame = grey;
   }

@@ -123,6 +123,72 @@ def test_track_bad_arguments(cli, video, tmp_path):
         scincus.track(missing, fps=FPS, px_per_mm=4.0)
     assert str(error.value) == message
     with pytest.raises(TypeError, match="path"):
-        scincus.track(np.zeros((3, 8, 8)), fps=FPS, px_per_mm=4.0)
+        scincus.track([[0.0]], fps=FPS, px_per_mm=4.0)
     with pytest.raises(TypeError, match="unexpected keyword argument 'marker'"):
         scincus.track(video, fps=FPS, px_per_mm=4.0, marker=3)
+
+
+def drawn_frames(frames=30, markers=5, seed=4):
+    """Frames drawn here with numpy, not by the scincus renderer: dark Gaussian markers (sigma
+    2.2 px, depth 0.45) drifting forward on a travelling wave, over a shaded background with
+    Gaussian noise. Returns the frames in [0, 1] and the true centres (frames x markers, px)."""
+    rng = np.random.default_rng(seed)
+    height, width = 96, 180
+    yy, xx = np.mgrid[0:height, 0:width].astype(float)
+    background = 0.72 + 0.1 * np.sin(xx / 37.0) * np.cos(yy / 23.0)
+    t = np.arange(frames)[:, None]
+    true_x = 35.0 + 24.0 * np.arange(markers)[None, :] + 0.55 * t
+    true_y = 48.0 + 9.0 * np.sin(2 * np.pi * (t / 20.0 - np.arange(markers)[None, :] / 6.0))
+    stack = np.empty((frames, height, width))
+    for k in range(frames):
+        image = background.copy()
+        for j in range(markers):
+            r2 = (xx - true_x[k, j]) ** 2 + (yy - true_y[k, j]) ** 2
+            image -= 0.45 * np.exp(-r2 / (2 * 2.2 ** 2))
+        stack[k] = image + rng.normal(0.0, 0.01, image.shape)
+    return np.clip(stack, 0.0, 1.0), true_x, true_y
+
+
+def position_errors(result, true_x, true_y):
+    """Distance of each tracked marker to the nearest true centre in its frame, px."""
+    px = result.pixels
+    errors = []
+    for k in range(px.x_px.shape[0]):
+        for j in range(px.x_px.shape[1]):
+            d = np.hypot(true_x[k] - px.x_px[k, j], true_y[k] - px.y_px[k, j])
+            errors.append(d.min())
+    return np.array(errors)
+
+
+def test_track_reads_frames_held_as_arrays():
+    frames, true_x, true_y = drawn_frames()
+    settings = dict(fps=FPS, px_per_mm=4.0, markers=5, marker_diameter_px=6.0,
+                    field_automatic=False)
+    u16 = np.round(frames * 65535).astype(np.uint16)
+    r16 = scincus.track(u16, **settings)
+    assert (r16.tracks.frames, r16.tracks.markers) == (30, 5)
+    assert r16.detected_fraction == 1.0
+    errors = position_errors(r16, true_x, true_y)
+    # Against the centres the test drew (not a renderer's claim).
+    assert np.median(errors) < 0.15 and errors.max() < 0.5
+    # The same pixels as float32 in [0, 1] and in another memory order give the same tracks.
+    rf = scincus.track((u16 / 65535.0).astype(np.float32), **settings)
+    assert np.allclose(rf.pixels.x_px, r16.pixels.x_px, atol=1e-3)
+    assert np.allclose(rf.pixels.y_px, r16.pixels.y_px, atol=1e-3)
+    rt = scincus.track(np.asfortranarray(u16), **settings)
+    assert np.array_equal(rt.pixels.x_px, r16.pixels.x_px)
+    # 8-bit quantisation costs little on markers of this contrast.
+    r8 = scincus.track(np.round(frames * 255).astype(np.uint8), **settings)
+    assert np.median(position_errors(r8, true_x, true_y)) < 0.2
+
+
+def test_track_refuses_frames_it_cannot_read():
+    frames, _, _ = drawn_frames(frames=3)
+    bright = frames.astype(np.float32)
+    bright[1, 2, 3] = 1.5
+    with pytest.raises(ValueError, match=r"frame 1 pixel 363.*1\.5.*from 0 to 1"):
+        scincus.track(bright, fps=FPS, px_per_mm=4.0)
+    with pytest.raises(ValueError, match="frames x height x width"):
+        scincus.track(frames[0], fps=FPS, px_per_mm=4.0)
+    with pytest.raises(TypeError, match="dtype bool"):
+        scincus.track(frames > 0.5, fps=FPS, px_per_mm=4.0)

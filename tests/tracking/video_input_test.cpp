@@ -1,8 +1,12 @@
 // Video input: image folders (8- and 16-bit, sorted by name), printf patterns, AVI containers, and
-// the inputs that must be refused. Reference: frames written here with known pixel values.
+// frames held in memory, and the inputs that must be refused. Reference: frames written here with
+// known pixel values; in-memory frames against the same frames written to and read from PNG files.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
+#include <limits>
+#include <vector>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
@@ -10,6 +14,7 @@
 #include "core/error.hpp"
 #include "tests/support/test_support.hpp"
 #include "tracking/video_input.hpp"
+#include "tracking/video_tracking.hpp"
 
 namespace scincus::tracking {
 namespace {
@@ -118,6 +123,67 @@ TEST(VideoInput, EmptyAndUnreadableInputsAreRefused) {
   EXPECT_THROW(VideoReader{dir / "junk.avi"}, core::InputError);
   EXPECT_THROW(VideoReader{dir / "missing.avi"}, core::InputError);
   EXPECT_THROW(VideoReader{(dir / "none%04d.png").string()}, core::InputError);
+}
+
+// Frames of two dark Gaussian spots on a sloped background, 16-bit, drawn here.
+std::vector<std::uint16_t> drawn_stack(int frames, int height, int width) {
+  std::vector<std::uint16_t> pixels(std::size_t(frames * height * width));
+  for (int k = 0; k < frames; ++k) {
+    for (int y = 0; y < height; ++y) {
+      for (int x = 0; x < width; ++x) {
+        double v = 0.7 + 0.001 * x;
+        for (double cx : {20.0 + 0.7 * k, 48.0 + 0.7 * k}) {
+          const double cy = 18.0 + 0.3 * k;
+          v -= 0.4 * std::exp(-((x - cx) * (x - cx) + (y - cy) * (y - cy)) / (2 * 2.0 * 2.0));
+        }
+        pixels[std::size_t((k * height + y) * width + x)] = std::uint16_t(std::lround(v * 65535));
+      }
+    }
+  }
+  return pixels;
+}
+
+TEST(VideoInput, FramesInMemoryTrackAsTheSameFramesReadFromFiles) {
+  const int frames = 12, height = 40, width = 80;
+  const auto pixels = drawn_stack(frames, height, width);
+  TempDir dir;
+  for (int k = 0; k < frames; ++k) {
+    const cv::Mat frame(
+        height, width, CV_16U,
+        const_cast<std::uint16_t*>(pixels.data()) + std::size_t(k * height * width));
+    cv::imwrite((dir / cv::format("f%03d.png", k)).string(), frame);
+  }
+  VideoTrackingOptions options;
+  options.markers = 2;
+  options.detection.marker_diameter_px = 5.0;
+  options.field.automatic = false;
+  VideoReader from_files(dir.path());
+  VideoReader in_memory(FrameStack{pixels.data(), frames, height, width, CV_16U, "drawn"});
+  EXPECT_EQ(in_memory.kind(), VideoKind::memory);
+  EXPECT_EQ(in_memory.frame_count_hint(), frames);
+  EXPECT_EQ(in_memory.bit_depth(), 16);
+  const auto expected = track_video(from_files, options);
+  const auto result = track_video(in_memory, options);
+  ASSERT_EQ(result.tracks.frames(), frames);
+  ASSERT_EQ(result.tracks.markers(), 2);
+  EXPECT_EQ(result.tracks.x_px, expected.tracks.x_px);
+  EXPECT_EQ(result.tracks.y_px, expected.tracks.y_px);
+  // And the spots were found where they were drawn (the first frame's right spot at x = 48).
+  const double right = std::max(result.tracks.x_px(0, 0), result.tracks.x_px(0, 1));
+  EXPECT_NEAR(right, 48.0, 0.1);
+}
+
+TEST(VideoInput, FramesInMemoryThatCannotBeReadAreRefusedByName) {
+  std::vector<float> pixels(2 * 4 * 5, 0.5f);
+  pixels[27] = std::numeric_limits<float>::quiet_NaN();  // frame 1, pixel 7
+  try {
+    VideoReader reader(FrameStack{pixels.data(), 2, 4, 5, CV_32F, "stack"});
+    FAIL() << "a NaN pixel was accepted";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("frame 1 pixel 7"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(VideoReader(FrameStack{pixels.data(), 0, 4, 5, CV_32F, "stack"}), core::InputError);
+  EXPECT_THROW(VideoReader(FrameStack{pixels.data(), 2, 4, 5, CV_64F, "stack"}), core::InputError);
 }
 
 }  // namespace

@@ -39,10 +39,11 @@ TEST(WaveCommand, CsvToJsonAndTrialFile) {
   const auto json = nlohmann::json::parse(result.out);
   for (const char* key :
        {"A_mm", "lambda_mm", "f_hz", "v_w_mm_s", "v_x_mm_s", "eta", "a_over_lambda", "r2",
-        "A_mm_se", "lambda_mm_se", "f_hz_se", "eta_se", "frames", "markers"}) {
+        "A_mm_se", "lambda_mm_se", "f_hz_se", "v_w_mm_s_se", "v_x_mm_s_se", "eta_se",
+        "a_over_lambda_se", "frames", "markers"}) {
     EXPECT_TRUE(json.contains(key)) << key;
   }
-  EXPECT_EQ(json.size(), 14u);
+  EXPECT_EQ(json.size(), 17u);  // every WaveParameters field, each Estimate with its SE
   // Constructed truth (tests/tracking/synthetic_wave.hpp); the 1 % / 0.02 criteria.
   EXPECT_NEAR(json["A_mm"].get<double>() / (truth.amplitude_m * 1e3), 1.0, 0.01);
   EXPECT_NEAR(json["lambda_mm"].get<double>() / (truth.lambda_m * 1e3), 1.0, 0.01);
