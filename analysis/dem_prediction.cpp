@@ -65,7 +65,8 @@ DemPrediction predict_with_dem(const DemPredictionInput& input) {
   for (int k = 0; k < n; ++k) where.curve_positions_model_m.push_back(s0 + (s1 - s0) * k / (n - 1));
   where.curve_side = input.curve_side;
   where.phase = input.phase;
-  auto lags = predict_lags_from_model(out.torque, model, where);
+  // Onsets from the cycle-averaged torque: the raw DEM torque's sign flickers with the contacts.
+  auto lags = predict_lags_from_model(periodic_part(out.torque, input.f_hz), model, where);
   out.at_electrodes = std::move(lags.at_electrodes);
   out.along_body = std::move(lags.along_body);
   return out;

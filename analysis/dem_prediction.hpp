@@ -1,7 +1,8 @@
 #pragma once
 // The DEM step of `scincus analyze`: the configured swimmer scene, driven with the trial's fitted
 // wave (A/λ, ξ, f), gives the joint-torque field τ(s,t) from which neuromech predicts the onset
-// at each electrode, as it does from the RFT torque. The scene keeps its own body and medium;
+// at each electrode, as it does from the RFT torque, after averaging it over the simulated cycles
+// (analysis::periodic_part). The scene keeps its own body and medium;
 // electrodes are placed on the model body at the same fraction of body length as on the animal.
 // Wiring only: the simulation is dem/, the phase lags neuromech/.
 #include <filesystem>

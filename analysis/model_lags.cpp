@@ -1,6 +1,42 @@
 #include "analysis/model_lags.hpp"
 
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/QR>
+
+#include "core/error.hpp"
+#include "core/units.hpp"
+
 namespace scincus::analysis {
+
+core::Field periodic_part(const core::Field& field, double f_hz, int harmonics) {
+  const int n = field.time_count();
+  // n samples cover n sample intervals (the last sample stands for the interval after it).
+  const double duration =
+      n > 1 ? (field.times_s.back() - field.times_s.front()) * double(n) / double(n - 1) : 0.0;
+  if (!(f_hz > 0.0) || duration * f_hz < 1.0 - 0.5 / double(std::max(n, 1))) {
+    throw core::InputError("", field.name + " record",
+                           core::format_value(duration * f_hz) + " cycles",
+                           "at least one cycle to average over");
+  }
+  if (harmonics < 1 || 2 * harmonics + 1 > n) {
+    throw core::InputError("", "harmonics", std::to_string(harmonics),
+                           "from 1 to (samples - 1) / 2");
+  }
+  core::RowMatrix design(n, 2 * harmonics + 1);
+  for (int i = 0; i < n; ++i) {
+    const double phase = core::kTwoPi * f_hz * field.times_s[std::size_t(i)];
+    design(i, 0) = 1.0;
+    for (int k = 1; k <= harmonics; ++k) {
+      design(i, 2 * k - 1) = std::cos(k * phase);
+      design(i, 2 * k) = std::sin(k * phase);
+    }
+  }
+  core::Field out = field;
+  out.values = design * design.colPivHouseholderQr().solve(field.values);
+  return out;
+}
 
 ModelLags predict_lags_from_model(const core::Field& torque, const core::BodyWave& model,
                                   const ModelLagInput& input) {

@@ -27,6 +27,13 @@ struct ModelLags {
   std::vector<neuromech::ElectrodeLags> along_body;     // positions on the animal (SVL, m)
 };
 
+// The periodic part of a model's field at frequency f: at each position, the least-squares fit of
+// a0 + Σ_{k=1..harmonics} (a_k cos 2πkft + b_k sin 2πkft) over the record, evaluated at the
+// record's times. A DEM torque jumps from sample to sample as grain contacts make and break; its
+// sign changes between the true onsets would each read as an onset, so the DEM prediction uses
+// this cycle average instead. InputError when the record is shorter than one cycle.
+core::Field periodic_part(const core::Field& field, double f_hz, int harmonics = 3);
+
 // torque: τ(s,t) on the model body's arc length; model: that body and the wave that drove it.
 ModelLags predict_lags_from_model(const core::Field& torque, const core::BodyWave& model,
                                   const ModelLagInput& input);

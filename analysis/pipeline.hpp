@@ -52,7 +52,8 @@ struct AnalysisSettings {
     v("rft", rft, "predict phase lags from resistive force theory");
     v("dem", dem, "predict phase lags from a DEM swimmer (dem_scene)");
     v("dem_scene", dem_scene, "swimmer scene TOML for the DEM prediction");
-    v("dem_cycles", dem_cycles, "cycles the DEM swimmer runs after its ramp");
+    // At least one: the torque is averaged over whole cycles (analysis::periodic_part).
+    v("dem_cycles", dem_cycles, "cycles the DEM swimmer runs after its ramp", core::Range{1, 100});
     v("medium_file", medium_file,
       "RFT medium TOML or shipped name: glass_3mm_dem (default), placeholder");
     v("svl_m", svl_m, "snout-vent length, m (overrides the trial's /meta)");

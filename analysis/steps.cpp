@@ -9,6 +9,7 @@
 #include "core/body_wave.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
+#include "core/progress.hpp"
 #include "core/settings.hpp"
 #include "core/trial_file.hpp"
 #include "neuromech/cycles.hpp"
@@ -41,7 +42,11 @@ void AnalysisSteps::track_markers() {
       skip("tracking: /xray lacks fps or px_per_m");
     } else {
       tracking::VideoReader reader(video);
-      const auto result = tracking::track_video(reader, config.tracking);
+      // A bar on stderr when it is a terminal (core::Progress), as `scincus track` draws.
+      core::Progress progress("tracking", std::max(1, reader.frame_count_hint()));
+      const auto result = tracking::track_video(
+          reader, config.tracking, [&](int frame) { progress.set(std::int64_t(frame) + 1); });
+      progress.finish();
       a.in.tracks = tracking::to_lab_frame(result.tracks, a.in.xray->fps, a.in.xray->px_per_m);
       core::write_tracks(out, *a.in.tracks);
       core::write_settings(out, "/tracking/settings", config.tracking);

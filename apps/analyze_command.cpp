@@ -15,6 +15,7 @@
 #include "apps/commands.hpp"
 #include "core/atomic_directory.hpp"
 #include "core/error.hpp"
+#include "core/progress.hpp"
 
 namespace scincus::apps {
 namespace {
@@ -37,6 +38,7 @@ void run_analyze(const AnalyzeArguments& args) {
   }
   analysis::AnalysisConfig config;
   if (!args.config.empty()) config = analysis::load_analysis_config(args.config);
+  if (args.json) core::Progress::set_enabled_override(0);  // stdout is the JSON; stderr stays quiet
   fs::path trial = args.trial;
   std::optional<core::ScratchDirectory> scratch;
   const analysis::RecordingPaths recordings{args.video, args.emg, args.meta};

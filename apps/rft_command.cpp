@@ -329,6 +329,7 @@ void run_fit(const RftArguments& a) {
                 {"rms_residual_pa", number_or_null(fit.rms_residual_pa)},
                 {"rows", fit.rows},
                 {"reference_depth_m", fit.medium.reference_depth_m},
+                {"termination", rft::to_string(fit.termination)},
                 {"message", fit.message},
                 {"medium_toml", rft::medium_to_toml(fit.medium)}});
     return;

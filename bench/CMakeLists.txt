@@ -7,7 +7,7 @@ function(scincus_add_bench name)
 endfunction()
 
 scincus_add_bench(bench_core SOURCES core_bench.cpp DEPENDS scincus_core)
-foreach(module IN ITEMS tracking emg rft_model dem neuromech report)
+foreach(module IN ITEMS tracking emg rft_model dem neuromech report analysis)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt AND TARGET scincus_${module})
     add_subdirectory(${module})
   endif()

@@ -221,6 +221,9 @@ void register_rft(py::module_& parent) {
       .def_readonly("c_l", &rft::ForceLawFit::c_l)
       .def_readonly("gamma", &rft::ForceLawFit::gamma)
       .def_readonly("rms_residual_pa", &rft::ForceLawFit::rms_residual_pa)
+      .def_property_readonly(
+          "termination",
+          [](const rft::ForceLawFit& f) { return std::string(rft::to_string(f.termination)); })
       .def_readonly("rows", &rft::ForceLawFit::rows)
       .def_readonly("iterations", &rft::ForceLawFit::iterations)
       .def_readonly("message", &rft::ForceLawFit::message);

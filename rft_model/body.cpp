@@ -31,25 +31,25 @@ double Body::mass_kg() const {
 }
 
 void validate(const Body& b) {
-  require(std::isfinite(b.length_m) && b.length_m > 0.0, "length", b.length_m,
+  require(std::isfinite(b.length_m) && b.length_m > 0.0, "length_m", b.length_m,
           "must be finite and > 0");
-  require(std::isfinite(b.width_m) && b.width_m > 0.0, "width", b.width_m,
+  require(std::isfinite(b.width_m) && b.width_m > 0.0, "width_m", b.width_m,
           "must be finite and > 0");
   require(std::isfinite(b.taper_start) && b.taper_start >= 0.0 && b.taper_start <= 1.0,
           "taper_start", b.taper_start, "must be in [0, 1]");
   require(std::isfinite(b.tail_width_fraction) && b.tail_width_fraction > 0.0 &&
               b.tail_width_fraction <= 1.0,
           "tail_width_fraction", b.tail_width_fraction, "must be in (0, 1]");
-  require(std::isfinite(b.head_drag) && b.head_drag >= 0.0, "head-drag", b.head_drag,
+  require(std::isfinite(b.head_drag) && b.head_drag >= 0.0, "head_drag", b.head_drag,
           "must be none, plate or a finite fraction >= 0");
   require(std::isfinite(b.density_kg_m3) && b.density_kg_m3 > 0.0, "density_kg_m3", b.density_kg_m3,
           "must be finite and > 0");
 }
 
 void validate(const WaveSpec& w) {
-  require(std::isfinite(w.a_over_lambda) && w.a_over_lambda >= 0.0, "a-over-lambda",
+  require(std::isfinite(w.a_over_lambda) && w.a_over_lambda >= 0.0, "a_over_lambda",
           w.a_over_lambda, "must be finite and >= 0");
-  require(w.a_over_lambda <= 2.0, "a-over-lambda", w.a_over_lambda,
+  require(w.a_over_lambda <= 2.0, "a_over_lambda", w.a_over_lambda,
           "must be <= 2 (beyond that the body is a folded zigzag)");
   require(std::isfinite(w.xi) && w.xi > 0.0, "xi", w.xi, "must be finite and > 0");
   require(std::isfinite(w.f_hz) && w.f_hz > 0.0, "f_hz", w.f_hz, "must be finite and > 0");

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "core/termination.hpp"
 #include "core/wave.hpp"
 #include "rft_model/force_law.hpp"
 
@@ -62,6 +63,8 @@ struct ForceLawFit {
   double rms_residual_pa = 0.0;  // root mean square over both components of all rows
   int rows = 0;
   int iterations = 0;
+  // Always converged in a returned fit: fit_force_law throws SolveError otherwise.
+  core::Termination termination = core::Termination::converged;
   std::string message;  // Ceres's report, never empty
 };
 

@@ -252,18 +252,6 @@ std::vector<Eigen::Vector3d> fill_outputs(const Sampling& g, WrenchKernel& kerne
 
 }  // namespace
 
-std::string_view to_string(Termination termination) {
-  switch (termination) {
-    case Termination::converged:
-      return "converged";
-    case Termination::no_root:
-      return "no_root";
-    case Termination::not_converged:
-      return "not_converged";
-  }
-  return "not_converged";
-}
-
 void validate(const PropulsionOptions& o) {
   auto require = [](bool ok, const char* field, double value, const char* rule) {
     if (!ok) throw core::InputError("", field, core::format_value(value), rule);

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "core/field.hpp"
+#include "core/termination.hpp"
 #include "rft_model/body.hpp"
 #include "rft_model/force_law.hpp"
 #include "rft_model/sampling.hpp"  // sample_body
@@ -56,8 +57,9 @@ void validate(const PropulsionOptions& options);
 // (core/memory_budget.hpp, --max-memory) when it does not fit. validate() calls it.
 void require_memory(const PropulsionOptions& options);
 
-enum class Termination { converged, no_root, not_converged };
-std::string_view to_string(Termination termination);
+// converged, no_root (no steady speed in the bracket) or not_converged (core/termination.hpp).
+using core::Termination;
+using core::to_string;
 
 // Predicted activation of one side at one position: the side is active while the torque shortens
 // it.

@@ -44,18 +44,6 @@ bool parse(std::string_view text, RobustLoss& loss) {
   return true;
 }
 
-std::string_view to_string(WaveFit::Termination termination) {
-  switch (termination) {
-    case WaveFit::Termination::converged:
-      return "converged";
-    case WaveFit::Termination::no_convergence:
-      return "no_convergence";
-    case WaveFit::Termination::poor_fit:
-      return "poor_fit";
-  }
-  return "unknown";
-}
-
 void WaveFitOptions::validate() const {
   auto require = [](bool ok, const char* field, double value, const char* rule) {
     if (!ok) throw core::InputError("", field, core::format_value(value), rule);

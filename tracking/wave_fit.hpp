@@ -29,6 +29,7 @@
 
 #include "core/hdf5_file.hpp"
 #include "core/marker_tracks.hpp"
+#include "core/termination.hpp"
 #include "core/wave.hpp"
 
 namespace scincus::tracking {
@@ -85,8 +86,9 @@ struct WaveFitOptions {
 };
 
 struct WaveFit {
-  enum class Termination { converged, no_convergence, poor_fit };
-  Termination termination = Termination::no_convergence;
+  // converged, not_converged or poor_fit (core/termination.hpp).
+  using Termination = core::Termination;
+  Termination termination = Termination::not_converged;
   std::string message;  // never empty
 
   core::WaveParameters wave;         // SI; se NaN where the covariance could not be computed
@@ -108,7 +110,6 @@ struct WaveFit {
   double guess_s = 0.0, solve_s = 0.0, covariance_s = 0.0;  // timings
   bool ok() const { return termination == Termination::converged; }
 };
-std::string_view to_string(WaveFit::Termination termination);
 
 // Fits the travelling wave to lab-frame tracks (marker 0 the most snout-ward). Throws
 // core::SolveError when the data cannot determine a parameter, core::InputError for bad options.

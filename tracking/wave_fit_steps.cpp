@@ -873,10 +873,10 @@ void set_termination(const CeresFit& ceres_fit, const WaveFitOptions& options,
   const bool finite = std::isfinite(A) && std::isfinite(lambda) && std::isfinite(f) &&
                       std::isfinite(v_x) && std::isfinite(r2);
   if (!ceres_fit.usable || !finite) {
-    fit.termination = WaveFit::Termination::no_convergence;
+    fit.termination = WaveFit::Termination::not_converged;
     fit.message = fmt::format("wave fit did not converge: {}", summary.message);
   } else if (summary.termination_type == ceres::NO_CONVERGENCE) {
-    fit.termination = WaveFit::Termination::no_convergence;
+    fit.termination = WaveFit::Termination::not_converged;
     fit.message = fmt::format(
         "wave fit stopped after {} iterations without converging "
         "(max_iterations); R^2 = {:.4f}",

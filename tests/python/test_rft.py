@@ -75,6 +75,15 @@ def test_solve_bad_arguments(cli):
     assert str(error.value) == "elements = 0: must be in [1, 100000]"
     assert cli_error(cli("rft", "--elements", "0", check=False)) == \
         "command line: --" + str(error.value)
+    # The body and wave checks name the keyword a caller typed (the TOML key), not a flag.
+    for keyword, value, message in [
+            ("a_over_lambda", -1.0, "a_over_lambda = -1: must be finite and >= 0"),
+            ("length_m", -0.1, "length_m = -0.1: must be finite and > 0"),
+            ("width_m", 0.0, "width_m = 0: must be finite and > 0"),
+            ("head_drag", -1.0, "head_drag = -1: must be none, plate or a finite fraction >= 0")]:
+        with pytest.raises(ValueError) as error:
+            scincus.rft.solve(**{keyword: value})
+        assert str(error.value) == message
     with pytest.raises(FileNotFoundError) as error:
         scincus.rft.solve("no_such_medium.toml")
     assert str(error.value) == cli_error(cli("rft", "--medium", "no_such_medium.toml",
