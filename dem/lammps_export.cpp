@@ -112,8 +112,10 @@ LammpsContact lammps_contact(const PairCoefficients& c, double r_eff, double m_e
   return out;
 }
 
-LammpsDeck make_lammps_deck(const Scene& scene, Particles grains,
-                            const LammpsExportOptions& options) {
+namespace {
+
+// Scenes whose physics LAMMPS would not reproduce: InputError.
+void require_exportable(const Scene& scene) {
   const std::string file = scene.file.string();
   if (scene.swimmer) {
     throw core::InputError(file, "swimmer", scene.swimmer->name,
@@ -126,17 +128,21 @@ LammpsDeck make_lammps_deck(const Scene& scene, Particles grains,
                            "coulomb or none with normal = \"linear\" (LAMMPS linear_history "
                            "is not exported)");
   }
-  LammpsDeck deck;
-  const std::size_t ns = scene.species.size();
+}
+
+// The deck's time step, collision time, step count and steps between force samples.
+void set_schedule(LammpsDeck& deck, const Scene& scene, const LammpsExportOptions& options) {
   const double dt = scene_time_step(scene);
   deck.dt_s = dt;
   deck.collision_time_s = scene_collision_time(scene);
   deck.steps =
       options.steps ? *options.steps : std::int64_t(std::llround(scene.run.duration_s / dt));
   deck.record_every = std::max<std::int64_t>(1, std::llround(scene.recorders.interval_s / dt));
-  const double ref = options.reference_overlap_over_radius;
+}
 
-  // Grains: species radii must be the nominal ones (the per-type damping uses them).
+// Grains: species radii must be the nominal ones (the per-type damping uses them).
+void require_nominal_radii(const Scene& scene, const Particles& grains) {
+  const std::string file = scene.file.string();
   for (std::size_t i = 0; i < grains.size(); ++i) {
     const int s = grains.species[i];
     const double nominal = 0.5 * scene.species[std::size_t(s)].diameter_m;
@@ -147,55 +153,77 @@ LammpsDeck make_lammps_deck(const Scene& scene, Particles grains,
           "a radius within 2 % of its species' diameter / 2");
     }
   }
+}
+
+// The bed at t = 0: its surface, the rods' boxes there, and the grains the deck starts from
+// (those inside a rod dropped when options.remove_overlapping). Returns the boxes.
+std::vector<BodyBox> place_grains(LammpsDeck& deck, const Scene& scene, Particles& grains,
+                                  const LammpsExportOptions& options) {
   deck.surface_z_m = bed_surface_z(grains);
-  const auto boxes = initial_intruder_boxes(scene, deck.surface_z_m);
+  auto boxes = initial_intruder_boxes(scene, deck.surface_z_m);
   if (options.remove_overlapping) deck.removed_for_intruders = remove_overlapping(grains, boxes);
   deck.grains = int(grains.size());
+  return boxes;
+}
 
-  // --- data.bed ---
+// The simulation box of data.bed (the container, grown to hold every grain), and whether any
+// grain has a velocity or angular velocity to write.
+struct BedExtent {
+  double lo[3], hi[3];
+  bool moving;
+};
+
+// The extent of the grains in the scene's container.
+BedExtent bed_extent(const Scene& scene, const Particles& grains) {
   const auto& box = scene.container.size_m;
-  double lo[3] = {0.0, 0.0, 0.0}, hi[3] = {box[0], box[1], box[2]};
-  bool moving = false;
+  BedExtent e{{0.0, 0.0, 0.0}, {box[0], box[1], box[2]}, false};
   for (std::size_t i = 0; i < grains.size(); ++i) {
     const double r = grains.radius[i];
     const double c[3] = {grains.x[i], grains.y[i], grains.z[i]};
     for (int d = 0; d < 3; ++d) {
-      lo[d] = std::min(lo[d], c[d] - r);
-      hi[d] = std::max(hi[d], c[d] + r);
+      e.lo[d] = std::min(e.lo[d], c[d] - r);
+      e.hi[d] = std::max(e.hi[d], c[d] + r);
     }
     if (grains.vx[i] != 0.0 || grains.vy[i] != 0.0 || grains.vz[i] != 0.0 || grains.wx[i] != 0.0 ||
         grains.wy[i] != 0.0 || grains.wz[i] != 0.0) {
-      moving = true;
+      e.moving = true;
     }
   }
-  {
-    std::ostringstream d;
-    d << "LAMMPS data file written by scincus dem export-lammps (atom_style sphere, SI)\n\n";
-    d << grains.size() << " atoms\n" << ns << " atom types\n\n";
-    const char* axis[3] = {"x", "y", "z"};
-    for (int k = 0; k < 3; ++k) {
-      d << num(lo[k]) << " " << num(hi[k]) << " " << axis[k] << "lo " << axis[k] << "hi\n";
-    }
-    d << "\nAtoms # sphere\n\n";
-    for (std::size_t i = 0; i < grains.size(); ++i) {
-      const auto& sp = scene.species[std::size_t(grains.species[i])];
-      d << (i + 1) << " " << (grains.species[i] + 1) << " " << num(2.0 * grains.radius[i]) << " "
-        << num(sp.density_kg_m3) << " " << num(grains.x[i]) << " " << num(grains.y[i]) << " "
-        << num(grains.z[i]) << "\n";
-    }
-    if (moving) {
-      d << "\nVelocities\n\n";
-      for (std::size_t i = 0; i < grains.size(); ++i) {
-        d << (i + 1) << " " << num(grains.vx[i]) << " " << num(grains.vy[i]) << " "
-          << num(grains.vz[i]) << " " << num(grains.wx[i]) << " " << num(grains.wy[i]) << " "
-          << num(grains.wz[i]) << "\n";
-      }
-    }
-    deck.data = d.str();
-  }
+  return e;
+}
 
-  // --- notes: what differs ---
-  auto& notes = deck.notes;
+// data.bed: the box, one atom per grain, and the velocities when any grain moves.
+std::string data_file(const Scene& scene, const Particles& grains) {
+  const std::size_t ns = scene.species.size();
+  const BedExtent e = bed_extent(scene, grains);
+  std::ostringstream d;
+  d << "LAMMPS data file written by scincus dem export-lammps (atom_style sphere, SI)\n\n";
+  d << grains.size() << " atoms\n" << ns << " atom types\n\n";
+  const char* axis[3] = {"x", "y", "z"};
+  for (int k = 0; k < 3; ++k) {
+    d << num(e.lo[k]) << " " << num(e.hi[k]) << " " << axis[k] << "lo " << axis[k] << "hi\n";
+  }
+  d << "\nAtoms # sphere\n\n";
+  for (std::size_t i = 0; i < grains.size(); ++i) {
+    const auto& sp = scene.species[std::size_t(grains.species[i])];
+    d << (i + 1) << " " << (grains.species[i] + 1) << " " << num(2.0 * grains.radius[i]) << " "
+      << num(sp.density_kg_m3) << " " << num(grains.x[i]) << " " << num(grains.y[i]) << " "
+      << num(grains.z[i]) << "\n";
+  }
+  if (e.moving) {
+    d << "\nVelocities\n\n";
+    for (std::size_t i = 0; i < grains.size(); ++i) {
+      d << (i + 1) << " " << num(grains.vx[i]) << " " << num(grains.vy[i]) << " "
+        << num(grains.vz[i]) << " " << num(grains.wx[i]) << " " << num(grains.wy[i]) << " "
+        << num(grains.wz[i]) << "\n";
+    }
+  }
+  return d.str();
+}
+
+// The notes: what differs from scincus's engine, and by how much (ref: the reference overlap).
+std::vector<std::string> deck_notes(const Scene& scene, double ref) {
+  std::vector<std::string> notes;
   notes.push_back(
       "normal: exact. LAMMPS hertz F = k_n a delta, a = sqrt(R_eff delta), with k_n = "
       "k/sqrt(R_eff);"
@@ -233,10 +261,33 @@ LammpsDeck make_lammps_deck(const Scene& scene, Particles grains,
       "same "
       "order); the neighbour skin is the scene's; LAMMPS sums forces in a rank-dependent order, so "
       "runs on different rank counts agree only statistically after contacts chaos sets in.");
+  return notes;
+}
 
-  // --- in.scincus ---
-  std::ostringstream in;
-  const std::string label = options.scene_label.empty() ? file : options.scene_label;
+// Nominal radius and mass per species: the per-type coefficients use them.
+struct SpeciesScales {
+  std::vector<double> r, m;
+};
+
+// The scene's species' nominal radii and masses.
+SpeciesScales species_scales(const Scene& scene) {
+  const std::size_t ns = scene.species.size();
+  SpeciesScales scales{std::vector<double>(ns), std::vector<double>(ns)};
+  std::vector<double>& r = scales.r;
+  std::vector<double>& m = scales.m;
+  for (std::size_t a = 0; a < ns; ++a) {
+    r[a] = 0.5 * scene.species[a].diameter_m;
+    m[a] = sphere_mass(r[a], scene.species[a].density_kg_m3);
+  }
+  return scales;
+}
+
+// in.scincus's header (the notes as comments), units, boundary, processors, the data file, one
+// group per species and the neighbour settings.
+void write_preamble(std::ostringstream& in, const Scene& scene, const LammpsDeck& deck,
+                    const std::string& label) {
+  const std::size_t ns = scene.species.size();
+  const double dt = deck.dt_s;
   in << "# LAMMPS input written by scincus dem export-lammps from " << label << "\n";
   in << "# Needs LAMMPS with the GRANULAR package (tested with Debian's lammps 20220106, 29 Sep "
         "2021 update 2).\n";
@@ -244,7 +295,7 @@ LammpsDeck make_lammps_deck(const Scene& scene, Particles grains,
   in << "# " << deck.grains << " grains, dt = " << num(dt) << " s (" << scene.run.dt_fraction
      << " of the Hertz collision time " << num(deck.collision_time_s) << " s), " << deck.steps
      << " steps.\n#\n# How this deck maps scincus's contact law (docs/REFERENCE.md §4-5):\n";
-  for (const auto& n : notes) in << "#  - " << n << "\n";
+  for (const auto& n : deck.notes) in << "#  - " << n << "\n";
   in << "\nunits si\natom_style sphere\ndimension 3\n";
   in << "boundary fm fm fm\n";
   in << "newton off\ncomm_modify vel yes\n";
@@ -256,14 +307,15 @@ LammpsDeck make_lammps_deck(const Scene& scene, Particles grains,
        << "\n";
   }
   in << "neighbor " << num(scene_skin(scene)) << " bin\nneigh_modify delay 0 every 1 check yes\n\n";
+}
 
-  // Pair coefficients per type pair.
+// Pair coefficients per type pair.
+void write_pair_coefficients(std::ostringstream& in, const Scene& scene,
+                             const SpeciesScales& scales, double dt, double ref) {
+  const std::size_t ns = scene.species.size();
+  const std::vector<double>& r = scales.r;
+  const std::vector<double>& m = scales.m;
   in << "pair_style granular\n";
-  std::vector<double> r(ns), m(ns);
-  for (std::size_t a = 0; a < ns; ++a) {
-    r[a] = 0.5 * scene.species[a].diameter_m;
-    m[a] = sphere_mass(r[a], scene.species[a].density_kg_m3);
-  }
   for (std::size_t a = 0; a < ns; ++a) {
     for (std::size_t b = a; b < ns; ++b) {
       const PairCoefficients pc = pair_coefficients(scene.species[a], scene.species[b]);
@@ -278,8 +330,15 @@ LammpsDeck make_lammps_deck(const Scene& scene, Particles grains,
     }
   }
   in << "\n";
+}
 
-  // Walls: one fix per species and axis (wall coefficients depend on the grain's R and m).
+// Walls: one fix per species and axis (wall coefficients depend on the grain's R and m).
+void write_walls(std::ostringstream& in, const Scene& scene, const SpeciesScales& scales, double dt,
+                 double ref) {
+  const std::size_t ns = scene.species.size();
+  const std::vector<double>& r = scales.r;
+  const std::vector<double>& m = scales.m;
+  const auto& box = scene.container.size_m;
   const auto& ct = scene.container;
   for (std::size_t a = 0; a < ns; ++a) {
     const auto& sp = scene.species[a];
@@ -300,8 +359,10 @@ LammpsDeck make_lammps_deck(const Scene& scene, Particles grains,
          << (ct.floor ? "0" : "NULL") << " " << (ct.ceiling ? num(box[2]) : "NULL") << "\n";
     }
   }
+}
 
-  // Gravity.
+// Gravity.
+void write_gravity(std::ostringstream& in, const Scene& scene) {
   if (scene.gravity) {
     const auto& g = scene.gravity->acceleration_m_s2;
     const double gm = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
@@ -310,78 +371,129 @@ LammpsDeck make_lammps_deck(const Scene& scene, Particles grains,
          << num(g[1] / gm) << " " << num(g[2] / gm) << "\n";
     }
   }
+}
 
-  // Rods: a block region rotated by psi about z, then moved along +x at the drag speed.
+// One rod's comment line, position variables and block region n: rotated by psi about z, then
+// moved along +x at the drag speed.
+void write_rod_region(std::ostringstream& in, const Scene& scene, const IntruderSettings& rod,
+                      const BodyBox& b, const std::string& n) {
+  in << "\n# intruder '" << rod.name << "': " << num(rod.size_m[0]) << " x " << num(rod.size_m[1])
+     << " x " << num(rod.size_m[2]) << " m, psi = " << num(rod.psi_deg) << " deg, centre ("
+     << num(b.centre.x) << ", " << num(b.centre.y) << ", " << num(b.centre.z) << ") m at t = 0, "
+     << num(rod.speed_m_s) << " m/s along +x; grain-rod mu = " << num(scene.contact.body_mu)
+     << "\n";
+  in << "variable " << n << "_x equal " << num(b.centre.x) << "+" << num(rod.speed_m_s)
+     << "*step*dt\n";
+  in << "variable " << n << "_y equal " << num(b.centre.y) << "\n";
+  in << "variable " << n << "_z equal " << num(b.centre.z) << "\n";
+  in << "variable " << n << "_psi equal " << num(core::deg_to_rad(rod.psi_deg)) << "\n";
+  in << "region " << n << " block " << num(-b.half.x) << " " << num(b.half.x) << " "
+     << num(-b.half.y) << " " << num(b.half.y) << " " << num(-b.half.z) << " " << num(b.half.z)
+     << " side out units box move v_" << n << "_x v_" << n << "_y v_" << n << "_z rotate v_" << n
+     << "_psi 0 0 0 0 0 1\n";
+}
+
+// The force on rod n: a wall/gran/region fix per species, their sum with the sign turned, and
+// its output every record_every steps. Returns the output file's name.
+std::string write_rod_force(std::ostringstream& in, const Scene& scene, const SpeciesScales& scales,
+                            double dt, double ref, const std::string& n,
+                            std::int64_t record_every) {
+  const std::size_t ns = scene.species.size();
+  const std::vector<double>& r = scales.r;
+  const std::vector<double>& m = scales.m;
+  std::string sum_x, sum_y, sum_z;
+  for (std::size_t a = 0; a < ns; ++a) {
+    const auto& sp = scene.species[a];
+    const PairCoefficients bc{sp.k, sp.g_n, scene.contact.body_mu};
+    const auto c = contact_for(scene, bc, r[a], m[a], 1.0 / m[a], dt, ref, true);
+    const std::string g = species_id(scene, a);
+    const std::string f = n + "_" + g;
+    in << "fix " << f << " " << g << " wall/gran/region granular " << model_args(scene, c, true)
+       << " region " << n << " contacts\n";
+    in << "compute " << f << "_f " << g << " reduce sum f_" << f << "[2] f_" << f << "[3] f_" << f
+       << "[4]\n";
+    sum_x += "-c_" + f + "_f[1]";
+    sum_y += "-c_" + f + "_f[2]";
+    sum_z += "-c_" + f + "_f[3]";
+  }
+  in << "# force of the grains on the rod = minus the rod's force on the grains\n";
+  in << "variable " << n << "_fx equal " << sum_x << "\n";
+  in << "variable " << n << "_fy equal " << sum_y << "\n";
+  in << "variable " << n << "_fz equal " << sum_z << "\n";
+  const std::string out_file = n + "_force.txt";
+  in << "fix " << n << "_out all ave/time " << record_every << " 1 " << record_every << " v_" << n
+     << "_fx v_" << n << "_fy v_" << n << "_fz file " << out_file << " format \" %.17g\"\n";
+  return out_file;
+}
+
+// What the import needs of one rod, its forces in out_file.
+LammpsRod rod_record(const IntruderSettings& rod, const BodyBox& b, const std::string& out_file) {
+  LammpsRod lr;
+  lr.name = rod.name;
+  lr.file = out_file;
+  lr.psi_deg = rod.psi_deg;
+  lr.depth_m = rod.depth_m;
+  lr.area_m2 = rod.size_m[0] * rod.size_m[2];
+  lr.axis = b.axis[0];
+  return lr;
+}
+
+// Rods: a block region rotated by psi about z, then moved along +x at the drag speed. Each rod's
+// record goes to deck.rods; returns the thermo columns (each rod's drag force).
+std::vector<std::string> write_rods(std::ostringstream& in, LammpsDeck& deck, const Scene& scene,
+                                    const std::vector<BodyBox>& boxes, const SpeciesScales& scales,
+                                    double ref) {
   std::vector<std::string> thermo_extra;
   for (std::size_t k = 0; k < scene.intruders.size(); ++k) {
     const auto& rod = scene.intruders[k];
     const BodyBox& b = boxes[k];
     const std::string n = "rod_" + lammps_id(rod.name);
-    in << "\n# intruder '" << rod.name << "': " << num(rod.size_m[0]) << " x " << num(rod.size_m[1])
-       << " x " << num(rod.size_m[2]) << " m, psi = " << num(rod.psi_deg) << " deg, centre ("
-       << num(b.centre.x) << ", " << num(b.centre.y) << ", " << num(b.centre.z) << ") m at t = 0, "
-       << num(rod.speed_m_s) << " m/s along +x; grain-rod mu = " << num(scene.contact.body_mu)
-       << "\n";
-    in << "variable " << n << "_x equal " << num(b.centre.x) << "+" << num(rod.speed_m_s)
-       << "*step*dt\n";
-    in << "variable " << n << "_y equal " << num(b.centre.y) << "\n";
-    in << "variable " << n << "_z equal " << num(b.centre.z) << "\n";
-    in << "variable " << n << "_psi equal " << num(core::deg_to_rad(rod.psi_deg)) << "\n";
-    in << "region " << n << " block " << num(-b.half.x) << " " << num(b.half.x) << " "
-       << num(-b.half.y) << " " << num(b.half.y) << " " << num(-b.half.z) << " " << num(b.half.z)
-       << " side out units box move v_" << n << "_x v_" << n << "_y v_" << n << "_z rotate v_" << n
-       << "_psi 0 0 0 0 0 1\n";
-    std::string sum_x, sum_y, sum_z;
-    for (std::size_t a = 0; a < ns; ++a) {
-      const auto& sp = scene.species[a];
-      const PairCoefficients bc{sp.k, sp.g_n, scene.contact.body_mu};
-      const auto c = contact_for(scene, bc, r[a], m[a], 1.0 / m[a], dt, ref, true);
-      const std::string g = species_id(scene, a);
-      const std::string f = n + "_" + g;
-      in << "fix " << f << " " << g << " wall/gran/region granular " << model_args(scene, c, true)
-         << " region " << n << " contacts\n";
-      in << "compute " << f << "_f " << g << " reduce sum f_" << f << "[2] f_" << f << "[3] f_" << f
-         << "[4]\n";
-      sum_x += "-c_" + f + "_f[1]";
-      sum_y += "-c_" + f + "_f[2]";
-      sum_z += "-c_" + f + "_f[3]";
-    }
-    in << "# force of the grains on the rod = minus the rod's force on the grains\n";
-    in << "variable " << n << "_fx equal " << sum_x << "\n";
-    in << "variable " << n << "_fy equal " << sum_y << "\n";
-    in << "variable " << n << "_fz equal " << sum_z << "\n";
-    const std::string out_file = n + "_force.txt";
-    in << "fix " << n << "_out all ave/time " << deck.record_every << " 1 " << deck.record_every
-       << " v_" << n << "_fx v_" << n << "_fy v_" << n << "_fz file " << out_file
-       << " format \" %.17g\"\n";
+    write_rod_region(in, scene, rod, b, n);
+    const std::string out_file =
+        write_rod_force(in, scene, scales, deck.dt_s, ref, n, deck.record_every);
     thermo_extra.push_back("v_" + n + "_fx");
-    LammpsRod lr;
-    lr.name = rod.name;
-    lr.file = out_file;
-    lr.psi_deg = rod.psi_deg;
-    lr.depth_m = rod.depth_m;
-    lr.area_m2 = rod.size_m[0] * rod.size_m[2];
-    lr.axis = b.axis[0];
-    deck.rods.push_back(lr);
+    deck.rods.push_back(rod_record(rod, b, out_file));
   }
+  return thermo_extra;
+}
 
+// The integrator, time step, thermo output (thermo_outputs lines over the run) and the run.
+void write_run(std::ostringstream& in, const Scene& scene, const LammpsDeck& deck,
+               const std::vector<std::string>& thermo_extra, int thermo_outputs) {
   in << "\n"
      << (scene.contact.rotation ? "fix integrate all nve/sphere\n" : "fix integrate all nve\n");
-  in << "timestep " << num(dt) << "\n";
-  const std::int64_t every =
-      std::max<std::int64_t>(1, deck.steps / std::max(1, options.thermo_outputs));
+  in << "timestep " << num(deck.dt_s) << "\n";
+  const std::int64_t every = std::max<std::int64_t>(1, deck.steps / std::max(1, thermo_outputs));
   in << "thermo_style custom step time atoms ke cpu";
   for (const auto& t : thermo_extra) in << " " << t;
   in << "\nthermo_modify norm no flush yes\nthermo " << every << "\n";
   in << "run " << deck.steps << "\n";
   in << "print \"scincus: run done: " << deck.steps << " steps\"\n";
-  deck.input = in.str();
+}
 
-  // --- scincus_lammps.toml ---
+// in.scincus, section by section; the rods' records go to deck.rods.
+std::string input_file(LammpsDeck& deck, const Scene& scene, const std::vector<BodyBox>& boxes,
+                       const LammpsExportOptions& options) {
+  const double dt = deck.dt_s;
+  const double ref = options.reference_overlap_over_radius;
+  const SpeciesScales scales = species_scales(scene);
+  std::ostringstream in;
+  const std::string label = options.scene_label.empty() ? scene.file.string() : options.scene_label;
+  write_preamble(in, scene, deck, label);
+  write_pair_coefficients(in, scene, scales, dt, ref);
+  write_walls(in, scene, scales, dt, ref);
+  write_gravity(in, scene);
+  const std::vector<std::string> thermo_extra = write_rods(in, deck, scene, boxes, scales, ref);
+  write_run(in, scene, deck, thermo_extra, options.thermo_outputs);
+  return in.str();
+}
+
+// scincus_lammps.toml: what import-lammps reads back.
+std::string manifest_file(const LammpsDeck& deck) {
   std::ostringstream mf;
   mf << "# What scincus dem import-lammps reads back; written by export-lammps.\n";
   mf << "scene = \"scene.toml\"\n";
-  mf << "dt_s = " << num(dt) << "\n";
+  mf << "dt_s = " << num(deck.dt_s) << "\n";
   mf << "collision_time_s = " << num(deck.collision_time_s) << "\n";
   mf << "steps = " << deck.steps << "\n";
   mf << "record_every = " << deck.record_every << "\n";
@@ -394,7 +506,22 @@ LammpsDeck make_lammps_deck(const Scene& scene, Particles grains,
     mf << "area_m2 = " << num(lr.area_m2) << "\n";
     mf << "axis = [" << num(lr.axis.x) << ", " << num(lr.axis.y) << ", " << num(lr.axis.z) << "]\n";
   }
-  deck.manifest = mf.str();
+  return mf.str();
+}
+
+}  // namespace
+
+LammpsDeck make_lammps_deck(const Scene& scene, Particles grains,
+                            const LammpsExportOptions& options) {
+  require_exportable(scene);
+  LammpsDeck deck;
+  set_schedule(deck, scene, options);
+  require_nominal_radii(scene, grains);
+  const std::vector<BodyBox> boxes = place_grains(deck, scene, grains, options);
+  deck.data = data_file(scene, grains);
+  deck.notes = deck_notes(scene, options.reference_overlap_over_radius);
+  deck.input = input_file(deck, scene, boxes, options);
+  deck.manifest = manifest_file(deck);
   return deck;
 }
 
