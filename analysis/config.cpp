@@ -137,19 +137,26 @@ AnalysisConfig load_analysis_config(const fs::path& path) {
           throw core::InputError(file, field + "." + k, "", "unknown key (channel, s_svl, side)");
         }
       }
-      if (electrode.channel.empty())
-        throw core::InputError(file, field + ".channel", "missing", "a channel");
-      if (!std::isfinite(electrode.s_svl) || electrode.s_svl < 0) {
-        throw core::InputError(file, field + ".s_svl", core::format_value(electrode.s_svl),
-                               "a position in SVL >= 0");
-      }
-      if (electrode.side.empty())
-        throw core::InputError(file, field + ".side", "missing", "left or right");
+      check_electrode(electrode, file, field);
       config.electrodes.push_back(electrode);
     }
   }
   check_sections(config, file);
   return config;
+}
+
+void check_electrode(const ElectrodeConfig& electrode, const std::string& file,
+                     const std::string& field) {
+  if (electrode.channel.empty())
+    throw core::InputError(file, field + ".channel", "missing", "a channel");
+  if (!std::isfinite(electrode.s_svl) || electrode.s_svl < 0) {
+    throw core::InputError(file, field + ".s_svl", core::format_value(electrode.s_svl),
+                           "a position in SVL >= 0");
+  }
+  if (electrode.side.empty())
+    throw core::InputError(file, field + ".side", "missing", "left or right");
+  if (!core::parse_side(electrode.side))
+    throw core::InputError(file, field + ".side", electrode.side, "left or right");
 }
 
 void check_analysis_config(AnalysisConfig& config, const fs::path& scene_folder) {

@@ -15,7 +15,8 @@ core::Field periodic_part(const core::Field& field, double f_hz, int harmonics) 
   // n samples cover n sample intervals (the last sample stands for the interval after it).
   const double duration =
       n > 1 ? (field.times_s.back() - field.times_s.front()) * double(n) / double(n - 1) : 0.0;
-  if (!(f_hz > 0.0) || duration * f_hz < 1.0 - 0.5 / double(std::max(n, 1))) {
+  // One sample interval short of a cycle is a cycle: a period need not be a whole number of them.
+  if (!(f_hz > 0.0) || duration * f_hz < 1.0 - 1.0 / double(std::max(n, 1))) {
     throw core::InputError("", field.name + " record",
                            core::format_value(duration * f_hz) + " cycles",
                            "at least one cycle to average over");

@@ -104,6 +104,11 @@ AnalysisConfig load_analysis_config(const std::filesystem::path& path);
 // resolved against scene_folder; empty: the working folder), each section validates. InputError.
 void check_analysis_config(AnalysisConfig& config, const std::filesystem::path& scene_folder = {});
 
+// The checks an [[electrodes]] entry gets: a channel, s_svl a finite position >= 0, side left or
+// right. InputError naming `file` and `field` (e.g. "electrodes[2]").
+void check_electrode(const ElectrodeConfig& electrode, const std::string& file,
+                     const std::string& field);
+
 struct StepTiming {
   std::string step;
   double seconds = 0.0;

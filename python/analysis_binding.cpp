@@ -43,8 +43,53 @@ void for_each_section(analysis::AnalysisConfig& c, Visitor&& visit) {
   visit("figures", c.figures);
 }
 
+// electrodes=[{"channel": "ch1" or 1, "s_svl": 0.3, "side": "left"}, ...]: the [[electrodes]]
+// map, with the TOML reader's checks (analysis::check_electrode).
+std::vector<analysis::ElectrodeConfig> electrodes_from(const py::handle& value) {
+  if (!py::isinstance<py::list>(value) && !py::isinstance<py::tuple>(value)) {
+    throw py::type_error("electrodes: expected a list of dicts with channel, s_svl, side");
+  }
+  std::vector<analysis::ElectrodeConfig> out;
+  int index = 0;
+  for (const auto& item : value) {
+    const std::string field = "electrodes[" + std::to_string(index++) + "]";
+    if (!py::isinstance<py::dict>(item)) {
+      throw py::type_error(field + ": expected a dict with channel, s_svl, side");
+    }
+    analysis::ElectrodeConfig electrode;
+    for (const auto& [key, entry] : item.cast<py::dict>()) {
+      const auto name = py::str(key).cast<std::string>();
+      if (name == "channel") {
+        if (py::isinstance<py::str>(entry)) {
+          electrode.channel = entry.cast<std::string>();
+        } else if (py::isinstance<py::int_>(entry) && !py::isinstance<py::bool_>(entry)) {
+          electrode.channel = std::to_string(entry.cast<long long>());
+        } else {
+          throw py::type_error(field + ".channel: expected a channel name or 1-based index");
+        }
+      } else if (name == "s_svl") {
+        if (!py::isinstance<py::float_>(entry) && !py::isinstance<py::int_>(entry)) {
+          throw py::type_error(field + ".s_svl: expected a number");
+        }
+        electrode.s_svl = entry.cast<double>();
+      } else if (name == "side") {
+        if (!py::isinstance<py::str>(entry))
+          throw py::type_error(field + ".side: expected a string");
+        electrode.side = entry.cast<std::string>();
+      } else {
+        throw py::type_error("analyze() got an unexpected keyword argument '" + field + "." + name +
+                             "' (channel, s_svl, side)");
+      }
+    }
+    analysis::check_electrode(electrode, "", field);
+    out.push_back(electrode);
+  }
+  return out;
+}
+
 void apply_overrides(analysis::AnalysisConfig& config, const py::kwargs& kwargs) {
-  std::vector<std::string> known;
+  std::vector<std::string> known{"electrodes"};
+  if (kwargs.contains("electrodes")) config.electrodes = electrodes_from(kwargs["electrodes"]);
   for_each_section(config, [&](const char* table, auto& options) {
     known.emplace_back(table);
     if (!kwargs.contains(table)) return;
@@ -131,8 +176,10 @@ void register_analysis(py::module_& m) {
       "out_dir: the report folder, as --out: new, empty, or an earlier scincus report; a folder "
       "holding other files is refused with ValueError and left untouched (None: a new temporary "
       "folder). tables: overrides of the TOML's tables, each a dict of its keys: analysis, "
-      "tracking, wave_fit, curvature, emg, phase, body, rft, figures (the electrode map comes "
-      "from the TOML or the trial). Returns an Analysis: phase_lag (the table), summary (the "
+      "tracking, wave_fit, curvature, emg, phase, body, rft, figures; electrodes=[{'channel': "
+      "'ch1' or 1, 's_svl': 0.3, 'side': 'left'}, ...] in place of the TOML's [[electrodes]]: "
+      "positions and sides for those channels over the trial's /emg/channels. Returns an Analysis: "
+      "phase_lag (the table), summary (the "
       "--json dict), out_dir.\n\n[analysis] keys, defaults:\n" +
       settings_doc<analysis::AnalysisSettings>();
   m.def("analyze", &analyze, py::arg("trial"), py::arg("config") = py::none(),

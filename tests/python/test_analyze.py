@@ -100,6 +100,34 @@ def test_table_keywords_override_the_toml(sample_trial, py_run, tmp_path):
     assert scincus.analysis_settings()["analysis"]["sweep_steps"] == 9
 
 
+def test_electrode_map_keyword(sample_trial, py_run, tmp_path):
+    # As [[electrodes]] in the TOML: the listed channels get these positions (one named by its
+    # 1-based index); the others keep theirs, and so their lags (each electrode's own).
+    a = scincus.analyze(sample_trial, CONFIG, tmp_path / "moved",
+                        electrodes=[{"channel": "ch1", "s_svl": 0.35, "side": "left"},
+                                    {"channel": 3, "s_svl": 0.75, "side": "left"}])
+    full = py_run.phase_lag
+    assert list(a.phase_lag.s_svl) == [0.35, 0.5, 0.75, 0.9, 1.1]
+    for k in (1, 3, 4):
+        assert a.phase_lag.measured_mean[k] == full.measured_mean[k]
+        assert a.phase_lag.predicted_rft[k] == full.predicted_rft[k]
+    for k in (0, 2):  # moved along the body: the curvature crest passes them later
+        assert a.phase_lag.predicted_rft[k] != full.predicted_rft[k]
+    with pytest.raises(ValueError, match=r"electrodes\[1\]\.side = up: .*left or right"):
+        scincus.analyze(sample_trial, CONFIG, tmp_path / "bad_side",
+                        electrodes=[{"channel": "ch1", "s_svl": 0.3, "side": "left"},
+                                    {"channel": "ch2", "s_svl": 0.5, "side": "up"}])
+    with pytest.raises(ValueError, match=r"electrodes\[0\]\.s_svl = -0\.1"):
+        scincus.analyze(sample_trial, CONFIG, tmp_path / "bad_s",
+                        electrodes=[{"channel": "ch1", "s_svl": -0.1, "side": "left"}])
+    with pytest.raises(TypeError, match=r"'electrodes\[0\]\.position'"):
+        scincus.analyze(sample_trial, CONFIG, tmp_path / "bad_key",
+                        electrodes=[{"channel": "ch1", "position": 0.3, "side": "left"}])
+    with pytest.raises(TypeError, match="list of dicts"):
+        scincus.analyze(sample_trial, CONFIG, tmp_path / "bad_type", electrodes="ch1")
+    assert not any((tmp_path / n).exists() for n in ("bad_side", "bad_s", "bad_key", "bad_type"))
+
+
 def test_bad_arguments(cli, sample_trial, tmp_path):
     missing = tmp_path / "missing.h5"
     with pytest.raises(FileNotFoundError) as error:
