@@ -10,19 +10,6 @@
 #include "dem/simulation.hpp"
 
 namespace scincus::analysis {
-namespace {
-
-// The rows of a field at or after t0.
-core::Field from_time(const core::Field& field, double t0) {
-  core::Field out = field;
-  const auto first = std::lower_bound(field.times_s.begin(), field.times_s.end(), t0);
-  const auto skip = int(first - field.times_s.begin());
-  out.times_s.assign(first, field.times_s.end());
-  out.values = field.values.bottomRows(field.time_count() - skip);
-  return out;
-}
-
-}  // namespace
 
 DemPrediction predict_with_dem(const DemPredictionInput& input) {
   dem::Scene scene = dem::load_scene(input.scene);
@@ -53,7 +40,7 @@ DemPrediction predict_with_dem(const DemPredictionInput& input) {
   out.v_x_m_s = run.swimmer->v_x_m_s;
   out.model_length_m = swimmer.length_m;
   out.particles = run.particles;
-  out.torque = from_time(run.swimmer->torque, settle_s);
+  out.torque = time_window(run.swimmer->torque, settle_s);
   const core::BodyWave model(swimmer.length_m, input.a_over_lambda, input.xi, input.f_hz);
   ModelLagInput where;
   where.animal_length_m = input.body_length_m;

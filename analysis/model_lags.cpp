@@ -10,6 +10,15 @@
 
 namespace scincus::analysis {
 
+core::Field time_window(const core::Field& field, double t0, double t1) {
+  core::Field out = field;
+  const auto first = std::lower_bound(field.times_s.begin(), field.times_s.end(), t0);
+  const auto last = std::lower_bound(first, field.times_s.end(), t1);
+  out.times_s.assign(first, last);
+  out.values = field.values.middleRows(int(first - field.times_s.begin()), int(last - first));
+  return out;
+}
+
 core::Field periodic_part(const core::Field& field, double f_hz, int harmonics) {
   const int n = field.time_count();
   // n samples cover n sample intervals (the last sample stands for the interval after it).

@@ -3,6 +3,7 @@
 // curvature (core::BodyWave for the wave it was driven with) gives each position's time of maximal
 // convexity, and neuromech predicts the onset from the torque there. Electrodes sit on the model
 // body at the same fraction of body length as on the animal; results are reported on the animal.
+#include <limits>
 #include <vector>
 
 #include "core/body_wave.hpp"
@@ -26,6 +27,10 @@ struct ModelLags {
   std::vector<neuromech::ElectrodeLags> at_electrodes;  // positions on the model body
   std::vector<neuromech::ElectrodeLags> along_body;     // positions on the animal (SVL, m)
 };
+
+// The rows of a field with t0 <= t < t1 (t1 = ∞: to the end of the record).
+core::Field time_window(const core::Field& field, double t0,
+                        double t1 = std::numeric_limits<double>::infinity());
 
 // The periodic part of a model's field at frequency f: at each position, the least-squares fit of
 // a0 + Σ_{k=1..harmonics} (a_k cos 2πkft + b_k sin 2πkft) over the record, evaluated at the

@@ -5,8 +5,8 @@
 //   bench_model_lags RUN.h5 OUT_DIR [svl_over_length=0.6] [medium=glass_3mm_dem]
 //
 // RUN.h5 is a `dem run` / `bench_dem_run run` file of a swimmer scene; the body (length, width,
-// taper), A/λ, ξ and f are read from its /dem/settings/swimmer attributes. RFT solves that body with
-// recoil and a flat-plate head (the DEM body's flat front face), at the DEM body's depth (the
+// taper), A/λ, ξ and f are read from its /dem/settings/swimmer attributes. RFT solves that body
+// with recoil and a flat-plate head (the DEM body's flat front face), at the DEM body's depth (the
 // medium's linear depth factor). Positions are reported in body
 // lengths and in SVL (svl_over_length, the sample trial's 0.6 by default).
 //
@@ -47,15 +47,9 @@ double required(const core::Hdf5File& file, const char* name) {
   return *value;
 }
 
-// Rows of a field with t0 <= t < t1.
+// The cycle windows start a rounding error early, so that a sample at a window's start is in it.
 core::Field between(const core::Field& field, double t0, double t1) {
-  core::Field out = field;
-  const auto first = std::lower_bound(field.times_s.begin(), field.times_s.end(), t0 - 1e-12);
-  const auto last = std::lower_bound(field.times_s.begin(), field.times_s.end(), t1 - 1e-12);
-  const auto skip = int(first - field.times_s.begin());
-  out.times_s.assign(first, last);
-  out.values = field.values.middleRows(skip, int(last - first));
-  return out;
+  return analysis::time_window(field, t0 - 1e-12, t1 - 1e-12);
 }
 
 // The lag at each curve position, both sides' cycles pooled.
@@ -121,8 +115,8 @@ int run(int argc, char** argv) {
     throw core::InputError(run_file.string(), "/model/dem/times_s", "less than a settled cycle",
                            "a run of at least 1.5 cycles after the ramp");
   }
-  const core::Field dem_torque =
-      between(dem_torque_all, settled_s, settled_s + cycles / f_hz + 0.5 / dem_torque_all.time_count());
+  const core::Field dem_torque = between(
+      dem_torque_all, settled_s, settled_s + cycles / f_hz + 0.5 / dem_torque_all.time_count());
   const core::BodyWave model(length_m, a_over_lambda, xi, f_hz);
 
   // ---- RFT on the same body ----
@@ -163,7 +157,8 @@ int run(int argc, char** argv) {
     const auto one = between(dem_torque, t0, t0 + 1.0 / f_hz);
     const auto lags = lags_both_sides(analysis::periodic_part(one, f_hz), model, where);
     for (int k = 0; k < n; ++k) {
-      if (lags[std::size_t(k)].n > 0) per_cycle[std::size_t(k)].push_back(lags[std::size_t(k)].mean);
+      if (lags[std::size_t(k)].n > 0)
+        per_cycle[std::size_t(k)].push_back(lags[std::size_t(k)].mean);
     }
   }
 

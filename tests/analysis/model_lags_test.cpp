@@ -72,6 +72,17 @@ TEST(PeriodicPart, RecoversTheConstructedTorqueFromNoiseAndATone) {
   }
 }
 
+TEST(TimeWindow, KeepsTheRowsFromT0UpToButNotIncludingT1) {
+  const auto field = torque(1.0, false);  // 250 samples, 2 ms apart
+  const double dt = field.times_s[1];
+  const auto window = time_window(field, 10 * dt, 20 * dt);
+  ASSERT_EQ(window.time_count(), 10);
+  EXPECT_EQ(window.times_s.front(), field.times_s[10]);
+  EXPECT_EQ(window.values.row(9), field.values.row(19));
+  EXPECT_EQ(time_window(field, 240 * dt).time_count(), 10);  // to the end
+  EXPECT_EQ(time_window(field, 1.0, 2.0).time_count(), 0);   // after the record
+}
+
 TEST(PeriodicPart, ARecordShorterThanACycleIsRefused) {
   EXPECT_THROW(periodic_part(torque(0.8, false), kF), core::InputError);
   EXPECT_NO_THROW(periodic_part(torque(1.0, false), kF));
