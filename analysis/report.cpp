@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <type_traits>
 
@@ -151,6 +152,13 @@ nlohmann::json analysis_summary(const TrialAnalysis& a, const AnalysisOutcome& o
                    {"line_ratio", report.line_ratio}});
   }
   summary["emg_hum"] = hum;
+  if (a.curvature_choice) {
+    const auto& c = *a.curvature_choice;
+    summary["curvature_representation"] = {{"chosen", c.representation},
+                                           {"graph_rms_m", number_or_null(c.graph_rms_m)},
+                                           {"angle_rms_m", number_or_null(c.angle_rms_m)},
+                                           {"predictions", c.predictions}};
+  }
   summary["skipped"] = outcome.skipped;
   summary["warnings"] = outcome.warnings;
   return summary;
@@ -174,6 +182,14 @@ void write_analysis_html(const TrialAnalysis& a, const AnalysisConfig& config,
           ". Phase lag = (t_onset - t_max_convex) / T in cycles, wrapped to (-0.5, 0.5]."};
   for (const auto& what : outcome.warnings) html.summary.push_back("Warning: " + what);
   if (a.propulsion) html.summary.push_back("RFT prediction on the medium " + a.rft_medium + ".");
+  if (a.curvature_choice && a.curvature_choice->predictions > 0) {
+    const auto& c = *a.curvature_choice;
+    html.summary.push_back(fmt::format(
+        "Curvature: {} representation (left-out markers predicted to {:.3g} mm RMS; the other "
+        "form {:.3g} mm)",
+        c.representation, 1e3 * std::min(c.graph_rms_m, c.angle_rms_m),
+        1e3 * std::max(c.graph_rms_m, c.angle_rms_m)));
+  }
   for (const auto& [channel, hum] : a.hum) {
     if (hum.removed && hum.hum_hz) {
       html.summary.push_back(fmt::format("EMG {}: mains hum at {:.2f} Hz removed (RMS {:.3g} {})",

@@ -87,21 +87,23 @@ void AnalysisSteps::fit_kinematics() {
           "marker_positions_s_m): arc length is measured from the first marker, so every "
           "electrode's position, and its lag, is shifted by that marker's distance from the snout");
     }
-    a.curvature = tracking::spline_curvature(*a.in.tracks, options);
-    tracking::write_curvature(out, *a.curvature, tracking::segment_angles(*a.in.tracks));
-    const std::string& timing = config.analysis.timing_curvature;
-    if (timing == "graph" || timing == "angle") {
+    const std::string& estimator = config.analysis.timing_curvature;
+    if (estimator == "spline") {
+      a.curvature = tracking::spline_curvature(*a.in.tracks, options);
+    } else {  // auto, graph or angle (check_analysis_config refuses anything else)
       neuromech::MidlineCurvatureOptions midline;
       midline.positions_s_m = options.positions_s_m;
       midline.marker_positions_s_m = options.marker_positions_s_m;
       midline.heading_rad = a.heading_rad;
       midline.min_markers = options.min_markers;
-      midline.representation = timing;
-      a.timing_curvature = neuromech::midline_curvature(*a.in.tracks, midline);
-    } else if (timing != "spline") {
-      throw core::InputError(config.source, "analysis.timing_curvature", timing,
-                             "graph, angle or spline");
+      midline.representation = estimator;
+      if (estimator == "auto") {
+        a.curvature_choice = neuromech::choose_representation(*a.in.tracks, midline);
+        midline.representation = a.curvature_choice->representation;
+      }
+      a.curvature = neuromech::midline_curvature(*a.in.tracks, midline);
     }
+    tracking::write_curvature(out, *a.curvature, tracking::segment_angles(*a.in.tracks));
   } else if (a.stored_wave) {
     a.wave = a.stored_wave;
     a.curvature = a.stored_curvature;
@@ -163,7 +165,7 @@ void AnalysisSteps::measure_phase_lags() {
     outcome.lambda_m = a.wave->lambda_m.value;
   }
   if (a.in.emg && a.wave && a.curvature) {
-    const core::Field& timing = a.timing_curvature ? *a.timing_curvature : *a.curvature;
+    const core::Field& timing = *a.curvature;
     const auto cycles = neuromech::cut_cycles(*a.wave, timing);
     neuromech::assign_cycles(a.bursts, cycles);
     a.measured = neuromech::measure_phase_lags(timing, a.period, a.electrodes, a.bursts, cycles,

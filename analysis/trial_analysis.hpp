@@ -23,6 +23,7 @@
 #include "core/trial_meta.hpp"
 #include "core/wave.hpp"
 #include "emg/hum.hpp"
+#include "neuromech/midline_curvature.hpp"
 #include "neuromech/phase_lags.hpp"
 #include "neuromech/wave_speeds.hpp"
 #include "report/gnuplot.hpp"
@@ -52,8 +53,9 @@ struct TrialAnalysis {
   std::optional<core::Field> stored_curvature;
   std::vector<neuromech::Electrode> electrodes;
   std::optional<core::WaveParameters> wave;
-  std::optional<core::Field> curvature;         // /kinematics/curvature (figures, the file)
-  std::optional<core::Field> timing_curvature;  // for the times of maximal convexity
+  // /kinematics/curvature: the figures, the file and the times of maximal convexity.
+  std::optional<core::Field> curvature;
+  std::optional<neuromech::RepresentationChoice> curvature_choice;  // timing_curvature = "auto"
   double heading_rad = 0.0;
   std::optional<tracking::FieldOfView> field;  // where tracking searched (video tracked here)
   cv::Mat first_frame;  // the first tracked frame of the video, for the field's figure

@@ -222,6 +222,9 @@ std::vector<Interval> bonato_intervals(const std::vector<double>& x, double sigm
 // estimated from the samples. A detector's crossing of a smoothed envelope sits early or late by
 // the envelope's smoothing, depending on the SNR; the change point of the raw band-passed signal
 // does not (Lidierth-style refinement, here as an exact likelihood maximization over a window).
+// The segment of estimated variance v̂ contributes −½ n (ln v̂ + 1) (its Σx²/v̂ is n); leaving
+// out the "+ 1" rewarded every sample moved into it by ½ and pulled onsets early and offsets late,
+// by 20–30 ms on some bursts at 12 dB.
 // rest_first: rest before k (an onset) or after (an offset).
 // at_bound: the maximum fell on the first or last candidate (the true change point is likely
 // outside the window); the fallback is returned then.
@@ -244,11 +247,13 @@ std::size_t change_point(const std::vector<double>& x, std::size_t lo, std::size
     if (rest_first) {
       const double var = std::max(s_after / n_after, 1e-300);
       if (var <= sigma0_sq) continue;
-      ll = -0.5 * s_before / sigma0_sq - 0.5 * n_before * log_s0 - 0.5 * n_after * std::log(var);
+      ll = -0.5 * s_before / sigma0_sq - 0.5 * n_before * log_s0 -
+           0.5 * n_after * (std::log(var) + 1.0);
     } else {
       const double var = std::max(s_before / n_before, 1e-300);
       if (var <= sigma0_sq) continue;
-      ll = -0.5 * n_before * std::log(var) - 0.5 * s_after / sigma0_sq - 0.5 * n_after * log_s0;
+      ll = -0.5 * n_before * (std::log(var) + 1.0) - 0.5 * s_after / sigma0_sq -
+           0.5 * n_after * log_s0;
     }
     if (ll > best) {
       best = ll;

@@ -63,14 +63,30 @@ double frame_heading(const FrameMarkers& m, double heading_rad) {
   return angle;
 }
 
-// κ at body positions `at` from the graph Y(X) in the heading frame; false when the markers do not
-// advance monotonically toward the tail along X (the caller falls back to the parametric form).
-bool graph_curvature(const FrameMarkers& m, double heading, const std::vector<double>& at,
-                     std::vector<double>& kappa) {
+// The X in [lo, hi] whose arc from hi (the snout-ward knot) along the graph is `fraction` of the
+// arc from hi to lo. Newton on F(X) = arc(X, hi) − target, F' = −√(1 + Y'²); F is monotone, so
+// the iterate is kept inside the piece and converges in a few steps.
+double point_at_arc_fraction(const NotAKnotSpline& spline, double lo, double hi, double fraction) {
+  const double target = fraction * graph_arc(spline, lo, hi);
+  double x = hi - fraction * (hi - lo);
+  for (int it = 0; it < 30; ++it) {
+    double y, d1, d2;
+    spline.evaluate(x, &y, &d1, &d2);
+    const double step = (graph_arc(spline, x, hi) - target) / std::sqrt(1.0 + d1 * d1);
+    x = std::clamp(x + step, lo, hi);
+    if (std::abs(step) < 1e-13 * (hi - lo)) break;
+  }
+  return x;
+}
+
+// The markers in the heading frame as graph knots, X increasing (the tail first); false when they
+// do not advance monotonically toward the snout along X.
+bool graph_knots(const FrameMarkers& m, double heading, std::vector<double>& X,
+                 std::vector<double>& Y) {
   const std::size_t n = m.s.size();
   const double c = std::cos(heading), sn = std::sin(heading);
-  // Knots in increasing X: the tail first.
-  std::vector<double> X(n), Y(n);
+  X.resize(n);
+  Y.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t j = n - 1 - i;
     X[i] = c * m.x[j] + sn * m.y[j];
@@ -79,6 +95,16 @@ bool graph_curvature(const FrameMarkers& m, double heading, const std::vector<do
   for (std::size_t i = 1; i < n; ++i) {
     if (!(X[i] > X[i - 1])) return false;
   }
+  return true;
+}
+
+// κ at body positions `at` from the graph Y(X) in the heading frame; false when the markers do not
+// advance monotonically toward the tail along X (the caller falls back to the parametric form).
+bool graph_curvature(const FrameMarkers& m, double heading, const std::vector<double>& at,
+                     std::vector<double>& kappa) {
+  const std::size_t n = m.s.size();
+  std::vector<double> X, Y;
+  if (!graph_knots(m, heading, X, Y)) return false;
   const NotAKnotSpline spline(X, Y);
   for (std::size_t p = 0; p < at.size(); ++p) {
     const double s = at[p];
@@ -88,19 +114,8 @@ bool graph_curvature(const FrameMarkers& m, double heading, const std::vector<do
     std::size_t i = 0;
     while (i + 2 < n && s > m.s[i + 1]) ++i;
     const std::size_t k = n - 2 - i;
-    const double hi = X[k + 1], lo = X[k];
     const double fraction = std::clamp((s - m.s[i]) / (m.s[i + 1] - m.s[i]), 0.0, 1.0);
-    const double target = fraction * graph_arc(spline, lo, hi);
-    // Newton on the arc from the snout-ward knot, F(X) = arc(X, hi) − target, F' = −√(1 + Y'²);
-    // F is monotone, so the iterate is kept inside the piece and converges in a few steps.
-    double x = hi - fraction * (hi - lo);
-    for (int it = 0; it < 30; ++it) {
-      double y, d1, d2;
-      spline.evaluate(x, &y, &d1, &d2);
-      const double step = (graph_arc(spline, x, hi) - target) / std::sqrt(1.0 + d1 * d1);
-      x = std::clamp(x + step, lo, hi);
-      if (std::abs(step) < 1e-13 * (hi - lo)) break;
-    }
+    const double x = point_at_arc_fraction(spline, X[k], X[k + 1], fraction);
     double y, d1, d2;
     spline.evaluate(x, &y, &d1, &d2);
     kappa[p] = d2 / std::pow(1.0 + d1 * d1, 1.5);
@@ -128,8 +143,7 @@ void parametric_curvature(const FrameMarkers& m, const std::vector<double>& at,
 // over the chord to second order), interpolated by a not-a-knot spline; κ = −Φ''(s) (θ the
 // headward tangent angle, s growing tailward). Exact in the limit for a uniform arc-length wave,
 // whose θ(s) is a sinusoid.
-void angle_curvature(const FrameMarkers& m, const std::vector<double>& at,
-                     std::vector<double>& kappa) {
+NotAKnotSpline tangent_angle_integral(const FrameMarkers& m) {
   const std::size_t n = m.s.size();
   std::vector<double> phi(n, 0.0);
   double previous = 0.0;
@@ -139,7 +153,12 @@ void angle_curvature(const FrameMarkers& m, const std::vector<double>& at,
     previous = a;
     phi[j + 1] = phi[j] + (m.s[j + 1] - m.s[j]) * a;
   }
-  const NotAKnotSpline integral(m.s, phi);
+  return NotAKnotSpline(m.s, phi);
+}
+
+void angle_curvature(const FrameMarkers& m, const std::vector<double>& at,
+                     std::vector<double>& kappa) {
+  const NotAKnotSpline integral = tangent_angle_integral(m);
   for (std::size_t p = 0; p < at.size(); ++p) {
     kappa[p] = kNan;
     if (!(at[p] >= m.s.front() - 1e-12 && at[p] <= m.s.back() + 1e-12)) continue;
@@ -207,50 +226,183 @@ void NotAKnotSpline::evaluate(double x, double* value, double* d1, double* d2) c
   *d2 = a * m0 + b * m1;
 }
 
-core::Field midline_curvature(const core::MarkerTracks& tracks,
-                              const MidlineCurvatureOptions& options) {
+namespace {
+
+void check_options(const core::MarkerTracks& tracks, const MidlineCurvatureOptions& options) {
   if (options.min_markers < 3) {
     throw core::InputError("", "min_markers", std::to_string(options.min_markers), "must be >= 3");
   }
-  const bool known_s = !options.marker_positions_s_m.empty();
-  if (known_s && int(options.marker_positions_s_m.size()) != tracks.markers()) {
-    throw core::InputError("", "marker_positions_s_m",
-                           std::to_string(options.marker_positions_s_m.size()) + " values",
+  const auto& given = options.marker_positions_s_m;
+  if (!given.empty() && int(given.size()) != tracks.markers()) {
+    throw core::InputError("", "marker_positions_s_m", std::to_string(given.size()) + " values",
                            "one per marker (" + std::to_string(tracks.markers()) + ")");
   }
-  for (std::size_t i = 1; known_s && i < options.marker_positions_s_m.size(); ++i) {
-    if (!(options.marker_positions_s_m[i] > options.marker_positions_s_m[i - 1])) {
-      throw core::InputError("", "marker_positions_s_m",
-                             core::format_value(options.marker_positions_s_m[i]),
+  for (std::size_t i = 1; i < given.size(); ++i) {
+    if (!(given[i] > given[i - 1])) {
+      throw core::InputError("", "marker_positions_s_m", core::format_value(given[i]),
                              "must increase from snout to tail");
     }
   }
-  if (options.representation != "graph" && options.representation != "angle") {
-    throw core::InputError("", "representation", options.representation, "graph or angle");
+  const auto& r = options.representation;
+  if (r != "auto" && r != "graph" && r != "angle") {
+    throw core::InputError("", "representation", r, "auto, graph or angle");
   }
-  const bool angle = options.representation == "angle";
-  // Body positions of the markers: known, or the mean chord length from marker 0 over the frames
-  // where consecutive markers are both present.
-  std::vector<double> marker_s = options.marker_positions_s_m;
-  if (!known_s) {
-    marker_s.assign(std::size_t(tracks.markers()), kNan);
-    double along = 0.0;
-    for (int j = 0; j < tracks.markers(); ++j) {
-      if (j > 0) {
-        double sum = 0.0;
-        int count = 0;
-        for (int f = 0; f < tracks.frames(); ++f) {
-          if (!tracks.present(f, j) || !tracks.present(f, j - 1)) continue;
-          sum += std::hypot(tracks.x_m(f, j) - tracks.x_m(f, j - 1),
-                            tracks.y_m(f, j) - tracks.y_m(f, j - 1));
-          ++count;
-        }
-        if (count == 0) break;  // the rest of the body has no anchor
-        along += sum / count;
+}
+
+// Body positions of the markers: known, or the mean chord length from marker 0 over the frames
+// where consecutive markers are both present (NaN past a marker never seen with its neighbour).
+std::vector<double> marker_body_positions(const core::MarkerTracks& tracks,
+                                          const MidlineCurvatureOptions& options) {
+  if (!options.marker_positions_s_m.empty()) return options.marker_positions_s_m;
+  std::vector<double> marker_s(std::size_t(tracks.markers()), kNan);
+  double along = 0.0;
+  for (int j = 0; j < tracks.markers(); ++j) {
+    if (j > 0) {
+      double sum = 0.0;
+      int count = 0;
+      for (int f = 0; f < tracks.frames(); ++f) {
+        if (!tracks.present(f, j) || !tracks.present(f, j - 1)) continue;
+        sum += std::hypot(tracks.x_m(f, j) - tracks.x_m(f, j - 1),
+                          tracks.y_m(f, j) - tracks.y_m(f, j - 1));
+        ++count;
       }
-      marker_s[std::size_t(j)] = along;
+      if (count == 0) break;  // the rest of the body has no anchor
+      along += sum / count;
+    }
+    marker_s[std::size_t(j)] = along;
+  }
+  return marker_s;
+}
+
+// Heading of the whole record when none is given: the circular mean of each frame's direction
+// from its last marker to its first (a per-frame axis swings with the wave and, on a body holding
+// about one wavelength, turned the fit's frame enough to shift the crest by 0.05 cycles). NaN when
+// no frame has two markers.
+double record_heading(const core::MarkerTracks& tracks, double heading_rad) {
+  if (std::isfinite(heading_rad)) return heading_rad;
+  double cx = 0.0, cy = 0.0;
+  for (int f = 0; f < tracks.frames(); ++f) {
+    int first = -1, last = -1;
+    for (int j = 0; j < tracks.markers(); ++j) {
+      if (!tracks.present(f, j)) continue;
+      if (first < 0) first = j;
+      last = j;
+    }
+    if (first < 0 || last == first) continue;
+    const double dx = tracks.x_m(f, first) - tracks.x_m(f, last);
+    const double dy = tracks.y_m(f, first) - tracks.y_m(f, last);
+    const double norm = std::hypot(dx, dy);
+    if (norm > 0.0) {
+      cx += dx / norm;
+      cy += dy / norm;
     }
   }
+  return (cx != 0.0 || cy != 0.0) ? std::atan2(cy, cx) : kNan;
+}
+
+FrameMarkers frame_markers(const core::MarkerTracks& tracks, int f,
+                           const std::vector<double>& marker_s) {
+  FrameMarkers m;
+  for (int j = 0; j < tracks.markers(); ++j) {
+    if (!tracks.present(f, j) || !std::isfinite(marker_s[std::size_t(j)])) continue;
+    m.s.push_back(marker_s[std::size_t(j)]);
+    m.x.push_back(tracks.x_m(f, j));
+    m.y.push_back(tracks.y_m(f, j));
+  }
+  return m;
+}
+
+FrameMarkers without(const FrameMarkers& m, std::size_t i) {
+  FrameMarkers r = m;
+  r.s.erase(r.s.begin() + std::ptrdiff_t(i));
+  r.x.erase(r.x.begin() + std::ptrdiff_t(i));
+  r.y.erase(r.y.begin() + std::ptrdiff_t(i));
+  return r;
+}
+
+// Where the graph form puts a body position s between the reduced set's markers i and i + 1
+// (lab frame); the parametric x(s), y(s) where the graph does not exist.
+Eigen::Vector2d graph_prediction(const FrameMarkers& m, double heading, std::size_t i, double s) {
+  std::vector<double> X, Y;
+  if (!graph_knots(m, heading, X, Y)) {
+    const NotAKnotSpline sx(m.s, m.x), sy(m.s, m.y);
+    double x, x1, x2, y, y1, y2;
+    sx.evaluate(s, &x, &x1, &x2);
+    sy.evaluate(s, &y, &y1, &y2);
+    return {x, y};
+  }
+  const NotAKnotSpline spline(X, Y);
+  const std::size_t k = m.s.size() - 2 - i;
+  const double fraction = (s - m.s[i]) / (m.s[i + 1] - m.s[i]);
+  const double x = point_at_arc_fraction(spline, X[k], X[k + 1], fraction);
+  double y, d1, d2;
+  spline.evaluate(x, &y, &d1, &d2);
+  const double c = std::cos(heading), sn = std::sin(heading);
+  return {c * x - sn * y, sn * x + c * y};
+}
+
+// Where the angle form puts s between markers i and i + 1: the tailward unit tangent
+// −(cos θ, sin θ), θ = Φ'(u), integrated from marker i forward and from marker i + 1 back
+// (Gauss–Legendre), averaged.
+Eigen::Vector2d angle_prediction(const FrameMarkers& m, std::size_t i, double s) {
+  const NotAKnotSpline integral = tangent_angle_integral(m);
+  auto walk = [&](double from, double to) {
+    const double mid = 0.5 * (from + to), half = 0.5 * (to - from);
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    for (std::size_t k = 0; k < kGaussNodes.size(); ++k) {
+      double v, theta, d2;
+      integral.evaluate(mid + half * kGaussNodes[k], &v, &theta, &d2);
+      sum -= kGaussWeights[k] * Eigen::Vector2d(std::cos(theta), std::sin(theta));
+    }
+    return Eigen::Vector2d(half * sum);
+  };
+  const Eigen::Vector2d from_head = Eigen::Vector2d(m.x[i], m.y[i]) + walk(m.s[i], s);
+  const Eigen::Vector2d from_tail = Eigen::Vector2d(m.x[i + 1], m.y[i + 1]) + walk(m.s[i + 1], s);
+  return 0.5 * (from_head + from_tail);
+}
+
+}  // namespace
+
+RepresentationChoice choose_representation(const core::MarkerTracks& tracks,
+                                           const MidlineCurvatureOptions& options) {
+  check_options(tracks, options);
+  const std::vector<double> marker_s = marker_body_positions(tracks, options);
+  const double heading = record_heading(tracks, options.heading_rad);
+  RepresentationChoice choice;
+  // Frames spread over the record: enough to average the tracking noise, few enough that the
+  // choice costs a fraction of the curvature itself.
+  constexpr int kMaxFrames = 100;
+  const int stride = std::max(1, tracks.frames() / kMaxFrames);
+  double graph_sum = 0.0, angle_sum = 0.0;
+  for (int f = 0; f < tracks.frames(); f += stride) {
+    const FrameMarkers m = frame_markers(tracks, f, marker_s);
+    // One more marker than a curvature needs, so every reduced set is still a valid one.
+    if (int(m.s.size()) < std::max(options.min_markers, 4) + 1) continue;
+    const double frame_heading_rad = frame_heading(m, heading);
+    for (std::size_t left_out = 1; left_out + 1 < m.s.size(); ++left_out) {
+      const FrameMarkers reduced = without(m, left_out);
+      const Eigen::Vector2d truth(m.x[left_out], m.y[left_out]);
+      const double s = m.s[left_out];
+      graph_sum +=
+          (graph_prediction(reduced, frame_heading_rad, left_out - 1, s) - truth).squaredNorm();
+      angle_sum += (angle_prediction(reduced, left_out - 1, s) - truth).squaredNorm();
+      ++choice.predictions;
+    }
+  }
+  if (choice.predictions == 0) return choice;  // nothing to compare: the default stays
+  choice.graph_rms_m = std::sqrt(graph_sum / choice.predictions);
+  choice.angle_rms_m = std::sqrt(angle_sum / choice.predictions);
+  if (choice.angle_rms_m < choice.graph_rms_m) choice.representation = "angle";
+  return choice;
+}
+
+core::Field midline_curvature(const core::MarkerTracks& tracks,
+                              const MidlineCurvatureOptions& options) {
+  check_options(tracks, options);
+  const bool angle = options.representation == "angle" ||
+                     (options.representation == "auto" &&
+                      choose_representation(tracks, options).representation == "angle");
+  const std::vector<double> marker_s = marker_body_positions(tracks, options);
   core::Field field{"curvature", "1/m", core::kCurvatureSign, {}, {}, {}};
   field.positions_s_m = options.positions_s_m;
   if (field.positions_s_m.empty()) field.positions_s_m = marker_s;
@@ -258,39 +410,10 @@ core::Field midline_curvature(const core::MarkerTracks& tracks,
   field.times_s.resize(std::size_t(tracks.frames()));
   field.values = core::RowMatrix::Constant(tracks.frames(), Eigen::Index(positions), kNan);
   std::vector<double> kappa(positions);
-  // Heading of the whole record when none is given: the circular mean of each frame's direction
-  // from its last marker to its first (a per-frame axis swings with the wave and, on a body
-  // holding about one wavelength, turned the fit's frame enough to shift the crest by 0.05 cycles).
-  double heading = options.heading_rad;
-  if (!std::isfinite(heading)) {
-    double cx = 0.0, cy = 0.0;
-    for (int f = 0; f < tracks.frames(); ++f) {
-      int first = -1, last = -1;
-      for (int j = 0; j < tracks.markers(); ++j) {
-        if (!tracks.present(f, j)) continue;
-        if (first < 0) first = j;
-        last = j;
-      }
-      if (first < 0 || last == first) continue;
-      const double dx = tracks.x_m(f, first) - tracks.x_m(f, last);
-      const double dy = tracks.y_m(f, first) - tracks.y_m(f, last);
-      const double norm = std::hypot(dx, dy);
-      if (norm > 0.0) {
-        cx += dx / norm;
-        cy += dy / norm;
-      }
-    }
-    if (cx != 0.0 || cy != 0.0) heading = std::atan2(cy, cx);
-  }
+  const double heading = record_heading(tracks, options.heading_rad);
   for (int f = 0; f < tracks.frames(); ++f) {
     field.times_s[std::size_t(f)] = tracks.time_s(f);
-    FrameMarkers m;
-    for (int j = 0; j < tracks.markers(); ++j) {
-      if (!tracks.present(f, j) || !std::isfinite(marker_s[std::size_t(j)])) continue;
-      m.s.push_back(marker_s[std::size_t(j)]);
-      m.x.push_back(tracks.x_m(f, j));
-      m.y.push_back(tracks.y_m(f, j));
-    }
+    const FrameMarkers m = frame_markers(tracks, f, marker_s);
     if (int(m.s.size()) < options.min_markers) continue;
     if (angle) {
       angle_curvature(m, field.positions_s_m, kappa);

@@ -49,7 +49,8 @@ struct MidlineCurvatureOptions {
   // tangent angle Φ(s) = ∫θ ds through the chord angles, κ = −Φ''(s), for a midline that is a wave
   // in arc length (a serpenoid: a snake, a uniform arc-length wave), whose graph in X is far from
   // a sine once A/λ ≳ 0.15. Each form's error on the other family: docs/neuromech.md.
-  std::string representation = "graph";
+  // "auto": the form that better predicts markers left out of the record (choose_representation).
+  std::string representation = "auto";
 
   template <class V>
   void visit(V& v) {
@@ -59,9 +60,25 @@ struct MidlineCurvatureOptions {
     v("heading_rad", heading_rad, "heading of the body axis, rad (NaN: per-frame principal axis)");
     v("min_markers", min_markers, "fewest markers a frame needs for a curvature");
     v("representation", representation,
-      "graph (lateral offset against forward position) or angle (tangent angle against arc)");
+      "auto (the better predictor of left-out markers), graph (lateral offset against forward "
+      "position) or angle (tangent angle against arc)");
   }
 };
+
+// Which representation describes a record's midline better, by leave-one-out cross-validation:
+// in up to 100 frames spread over the record, each interior marker is left out in turn and its
+// position predicted from the others by each form (the graph at the marker's arc fraction between
+// its neighbours; the angle form's tangent integrated from both neighbours). The form with the
+// smaller RMS prediction error wins; "graph" (the sandfish's) when no frame has enough markers.
+// Both errors include the tracking noise, which is the same for both forms.
+struct RepresentationChoice {
+  std::string representation = "graph";
+  double graph_rms_m = std::numeric_limits<double>::quiet_NaN();
+  double angle_rms_m = std::numeric_limits<double>::quiet_NaN();
+  int predictions = 0;  // left-out markers compared
+};
+RepresentationChoice choose_representation(const core::MarkerTracks& tracks,
+                                           const MidlineCurvatureOptions& options = {});
 
 // κ(s,t), 1/m, with core::kCurvatureSign. NaN where a frame lacks markers or a position lies
 // outside the span of the markers present. InputError for inconsistent options (naming the field).

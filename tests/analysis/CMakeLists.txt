@@ -1,7 +1,7 @@
 # In-process tests of the analyze/batch pipeline (analysis/); the CLI smoke tests that run the
 # executable are in analyze_cli_test.cpp.
 scincus_add_test(analysis_tests NO_EXECUTABLE
-  SOURCES output_folder_test.cpp pipeline_test.cpp model_lags_test.cpp
+  SOURCES output_folder_test.cpp pipeline_test.cpp model_lags_test.cpp coherent_trial_test.cpp
   DEPENDS scincus_analysis scincus_test_support)
 
 # CLI smoke tests: `scincus analyze` / `batch` as a user runs them (the executable).

@@ -119,7 +119,7 @@ TEST(ConvexityTiming, ExactMarkersEveryFamily) {
     for (double a : {0.1, 0.2, 0.35}) {
       const Midline m = family(f, a);
       for (int markers : {8, 10, 12}) {
-        const auto error = convexity_error(m, markers, 0.0, 7, representation_for(f));
+        const auto error = convexity_error(m, markers, 0.0, 7, "auto");
         std::printf("exact  %-10s A/lambda %.2f markers %2d: worst %.5f cycles, mean %.5f (%d)\n",
                     testing::family_name(f), a, markers, error.worst_cycles,
                     error.worst_mean_cycles, error.events);
@@ -142,8 +142,7 @@ TEST(ConvexityTiming, NoisyMarkersEveryFamily) {
     for (double a : {0.1, 0.2, 0.35}) {
       const Midline m = family(f, a);
       for (int markers : {8, 10, 12}) {
-        const auto error =
-            convexity_error(m, markers, noise_m, unsigned(markers * 31 + 3), representation_for(f));
+        const auto error = convexity_error(m, markers, noise_m, unsigned(markers * 31 + 3), "auto");
         std::printf("noisy  %-10s A/lambda %.2f markers %2d: worst %.5f cycles, mean %.5f (%d)\n",
                     testing::family_name(f), a, markers, error.worst_cycles,
                     error.worst_mean_cycles, error.events);
@@ -177,6 +176,36 @@ TEST(ConvexityTiming, EachRepresentationOnTheOtherFamily) {
               graph_on_sine.worst_cycles, angle_on_sine.worst_cycles);
   EXPECT_LT(angle_on_serpenoid.worst_cycles, graph_on_serpenoid.worst_cycles);
   EXPECT_LT(graph_on_sine.worst_cycles, angle_on_sine.worst_cycles);
+}
+
+TEST(ConvexityTiming, AutoPicksTheFormThatSuitsTheFamily) {
+  // The leave-one-out choice against the form each family is built in (representation_for), with
+  // exact and with noisy markers: it must be the family's own in every case. (At A/λ 0.1 the two
+  // forms' prediction errors differ by only 15–40 %, yet more than the 0.3 px noise adds.)
+  const double noise_m = kNoisePx / kPxPerMm * 1e-3;
+  for (Family f : {Family::serpenoid, Family::fixed_head, Family::growing}) {
+    for (double a : {0.1, 0.2, 0.35}) {
+      const Midline m = family(f, a);
+      for (int markers : {8, 10, 12}) {
+        for (double noise : {0.0, noise_m}) {
+          const auto marker_s = testing::marker_positions(m, markers);
+          const auto tracks =
+              m.tracks(marker_s, kFps, kDuration, noise, unsigned(markers * 31 + 3));
+          MidlineCurvatureOptions options;
+          options.marker_positions_s_m = marker_s;
+          const auto choice = choose_representation(tracks, options);
+          std::printf(
+              "choice %-10s A/lambda %.2f markers %2d noise %.0e: %s (graph %.2e m, angle "
+              "%.2e m, %d)\n",
+              testing::family_name(f), a, markers, noise, choice.representation.c_str(),
+              choice.graph_rms_m, choice.angle_rms_m, choice.predictions);
+          EXPECT_GT(choice.predictions, 100);
+          EXPECT_EQ(choice.representation, representation_for(f))
+              << testing::family_name(f) << " A/λ " << a << " markers " << markers;
+        }
+      }
+    }
+  }
 }
 
 TEST(MidlineCurvature, BadOptionsAreInputErrors) {

@@ -266,4 +266,68 @@ inline std::vector<double> marker_positions(const Midline& m, int markers,
   return s;
 }
 
+// The exact maximal-convexity times of `side` at s inside [t0, t1], from a scan of the closed-form
+// curvature every T/100 and golden-section refinement (the test's own finder).
+inline std::vector<double> exact_crests(const Midline& m, double s, core::Side side, double t0,
+                                        double t1) {
+  const double convex = -core::concave_sign(side), dt = m.period() / 100.0;
+  std::vector<double> crests;
+  double before = convex * m.curvature(s, t0), here = convex * m.curvature(s, t0 + dt);
+  for (double t = t0 + dt; t + dt <= t1; t += dt) {
+    const double after = convex * m.curvature(s, t + dt);
+    if (here > 0.0 && here >= before && here > after) {
+      crests.push_back(m.exact_max_convex(s, side, t));
+    }
+    before = here;
+    here = after;
+  }
+  return crests;
+}
+
+// Reference v_EMG / v_curvature from exact events: ordinary least squares of the mean crest delay
+// (and of delay + lag·T) on position, each electrode's crests paired with the first crest at or
+// after each crest of the first electrode (the wave travels tailward, delays < T). Per electrode:
+// its position s_m, its crests, its placed lag (cycles) and shift_s, the time subtracted from its
+// crests to put them on the first electrode's clock (half a cycle for the other side).
+struct ElectrodeEvents {
+  double s_m = 0.0;
+  std::vector<double> crests;
+  double lag_cycles = 0.0;
+  double shift_s = 0.0;
+};
+
+inline double true_speed_ratio(const std::vector<ElectrodeEvents>& electrodes, double period_s) {
+  std::vector<double> s, delay, onset;
+  for (const auto& e : electrodes) {
+    double sum = 0.0;
+    int n = 0;
+    for (double t0 : electrodes.front().crests) {
+      for (double t : e.crests) {
+        if (t - e.shift_s >= t0 - 1e-9) {
+          sum += t - e.shift_s - t0;
+          ++n;
+          break;
+        }
+      }
+    }
+    s.push_back(e.s_m);
+    delay.push_back(sum / n);
+    onset.push_back(sum / n + e.lag_cycles * period_s);
+  }
+  auto slope = [&](const std::vector<double>& y) {
+    double ms = 0, my = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      ms += s[i] / double(s.size());
+      my += y[i] / double(s.size());
+    }
+    double sxx = 0, sxy = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      sxx += (s[i] - ms) * (s[i] - ms);
+      sxy += (s[i] - ms) * (y[i] - my);
+    }
+    return sxy / sxx;
+  };
+  return slope(delay) / slope(onset);  // v_EMG / v_curvature = slope_curvature / slope_EMG
+}
+
 }  // namespace scincus::neuromech::testing

@@ -45,24 +45,6 @@ struct Trial {
   core::BurstTable bursts;
 };
 
-// The exact maximal-convexity times of `side` at s inside [t0, t1], from a scan of the closed-form
-// curvature every T/100 and golden-section refinement (the test's own finder).
-std::vector<double> exact_crests(const Midline& m, double s, core::Side side, double t0,
-                                 double t1) {
-  const double convex = -core::concave_sign(side), dt = m.period() / 100.0;
-  std::vector<double> crests;
-  double before = convex * m.curvature(s, t0), here = convex * m.curvature(s, t0 + dt);
-  for (double t = t0 + dt; t + dt <= t1; t += dt) {
-    const double after = convex * m.curvature(s, t + dt);
-    if (here > 0.0 && here >= before && here > after) {
-      crests.push_back(m.exact_max_convex(s, side, t));
-    }
-    before = here;
-    here = after;
-  }
-  return crests;
-}
-
 Trial make_trial(Family f, const std::vector<core::Side>& sides, double jitter_s, unsigned seed) {
   Trial trial;
   trial.midline.family = f;
@@ -78,7 +60,7 @@ Trial make_trial(Family f, const std::vector<core::Side>& sides, double jitter_s
     name.append(std::to_string(c));
     const Electrode e{c, name, svl, svl * kSvl, sides[std::size_t(c)]};
     trial.electrodes.push_back(e);
-    trial.crests.push_back(exact_crests(trial.midline, e.s_m, e.side, 0.0, kDuration));
+    trial.crests.push_back(testing::exact_crests(trial.midline, e.s_m, e.side, 0.0, kDuration));
     for (double t : trial.crests.back()) {
       core::Burst b;
       b.channel = c;
@@ -117,46 +99,15 @@ Measured measure(const Trial& trial) {
   return out;
 }
 
-// Reference v_EMG / v_curvature from the exact events: ordinary least squares of the mean crest
-// delay (and of delay + lag·T) on position, each electrode's crests paired with the first crest
-// at or after each crest of the first electrode (the wave travels tailward, delays < T).
 double true_speed_ratio(const Trial& trial) {
-  const double T = trial.midline.period();
-  std::vector<double> s, delay;
+  std::vector<testing::ElectrodeEvents> events;
   for (std::size_t e = 0; e < trial.electrodes.size(); ++e) {
-    const double shift = trial.electrodes[e].side != trial.electrodes[0].side ? 0.5 * T : 0.0;
-    double sum = 0.0;
-    int n = 0;
-    for (double t0 : trial.crests[0]) {
-      for (double t : trial.crests[e]) {
-        if (t - shift >= t0 - 1e-9) {
-          sum += t - shift - t0;
-          ++n;
-          break;
-        }
-      }
-    }
-    s.push_back(trial.electrodes[e].s_m);
-    delay.push_back(sum / n);
+    const auto& electrode = trial.electrodes[e];
+    const double shift =
+        electrode.side != trial.electrodes[0].side ? 0.5 * trial.midline.period() : 0.0;
+    events.push_back({electrode.s_m, trial.crests[e], true_lag(electrode.s_svl), shift});
   }
-  auto slope = [&](const std::vector<double>& y) {
-    double ms = 0, my = 0;
-    for (std::size_t i = 0; i < s.size(); ++i) {
-      ms += s[i] / double(s.size());
-      my += y[i] / double(s.size());
-    }
-    double sxx = 0, sxy = 0;
-    for (std::size_t i = 0; i < s.size(); ++i) {
-      sxx += (s[i] - ms) * (s[i] - ms);
-      sxy += (s[i] - ms) * (y[i] - my);
-    }
-    return sxy / sxx;
-  };
-  std::vector<double> onset = delay;
-  for (std::size_t e = 0; e < onset.size(); ++e) {
-    onset[e] += true_lag(trial.electrodes[e].s_svl) * T;
-  }
-  return slope(delay) / slope(onset);  // v_EMG / v_curvature = slope_curvature / slope_EMG
+  return testing::true_speed_ratio(events, trial.midline.period());
 }
 
 // ratio_tolerance: relative bound on v_EMG / v_curvature; 0: three of the reported standard errors
