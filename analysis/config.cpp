@@ -39,12 +39,7 @@ void check_sections(const AnalysisConfig& config, const std::string& file) {
     throw core::InputError(file, "analysis.curvature_positions",
                            std::to_string(config.analysis.curvature_positions), "at least 3");
   }
-  const std::string& estimator = config.analysis.timing_curvature;
-  if (estimator != "auto" && estimator != "graph" && estimator != "angle" &&
-      estimator != "spline") {
-    throw core::InputError(file, "analysis.timing_curvature", estimator,
-                           "auto, graph, angle or spline");
-  }
+  tracking::validate(config.curvature);
   if (config.analysis.sweep_steps < 2) {
     throw core::InputError(file, "analysis.sweep_steps",
                            std::to_string(config.analysis.sweep_steps), "at least 2");

@@ -42,12 +42,6 @@ struct AnalysisSettings {
   int sweep_steps = 9;
   double sweep_from = 0.05, sweep_to = 0.5;
   int rft_curve_positions = 25;  // positions of the predicted-lag curve along the body
-  // The curvature estimator (/kinematics/curvature, its figures and the times of maximal
-  // convexity): "auto" (neuromech::choose_representation picks graph or angle per trial), "graph"
-  // or "angle" (neuromech::midline_curvature, anchored at the markers' body positions), or
-  // "spline" (tracking::spline_curvature, a natural spline of x(s), y(s); biased by up to ±0.02
-  // cycles).
-  std::string timing_curvature = "auto";
 
   template <class V>
   void visit(V& v) {
@@ -71,8 +65,6 @@ struct AnalysisSettings {
     v("sweep_to", sweep_to, "last A/lambda of the sweep");
     v("rft_curve_positions", rft_curve_positions, "positions of the predicted-lag curve",
       core::Range{2, 10000});
-    v("timing_curvature", timing_curvature,
-      "curvature estimator: auto (graph or angle, chosen per trial), graph, angle or spline");
   }
 };
 

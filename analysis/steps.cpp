@@ -14,7 +14,6 @@
 #include "core/trial_file.hpp"
 #include "neuromech/cycles.hpp"
 #include "neuromech/kinematic_fields.hpp"
-#include "neuromech/midline_curvature.hpp"
 #include "rft_model/force_law.hpp"
 #include "tracking/curvature.hpp"
 #include "tracking/field_of_view_output.hpp"
@@ -87,22 +86,10 @@ void AnalysisSteps::fit_kinematics() {
           "marker_positions_s_m): arc length is measured from the first marker, so every "
           "electrode's position, and its lag, is shifted by that marker's distance from the snout");
     }
-    const std::string& estimator = config.analysis.timing_curvature;
-    if (estimator == "spline") {
-      a.curvature = tracking::spline_curvature(*a.in.tracks, options);
-    } else {  // auto, graph or angle (check_analysis_config refuses anything else)
-      neuromech::MidlineCurvatureOptions midline;
-      midline.positions_s_m = options.positions_s_m;
-      midline.marker_positions_s_m = options.marker_positions_s_m;
-      midline.heading_rad = a.heading_rad;
-      midline.min_markers = options.min_markers;
-      midline.representation = estimator;
-      if (estimator == "auto") {
-        a.curvature_choice = neuromech::choose_representation(*a.in.tracks, midline);
-        midline.representation = a.curvature_choice->representation;
-      }
-      a.curvature = neuromech::midline_curvature(*a.in.tracks, midline);
-    }
+    if (!std::isfinite(options.heading_rad)) options.heading_rad = a.heading_rad;
+    tracking::RepresentationChoice choice;
+    a.curvature = tracking::body_curvature(*a.in.tracks, options, &choice);
+    if (options.representation == "auto") a.curvature_choice = choice;
     tracking::write_curvature(out, *a.curvature, tracking::segment_angles(*a.in.tracks));
   } else if (a.stored_wave) {
     a.wave = a.stored_wave;

@@ -23,13 +23,13 @@
 #include "core/trial_meta.hpp"
 #include "core/wave.hpp"
 #include "emg/hum.hpp"
-#include "neuromech/midline_curvature.hpp"
 #include "neuromech/phase_lags.hpp"
 #include "neuromech/wave_speeds.hpp"
 #include "report/gnuplot.hpp"
 #include "report/html.hpp"
 #include "rft_model/self_propulsion.hpp"
 #include "rft_model/sweep.hpp"
+#include "tracking/curvature.hpp"
 #include "tracking/field_of_view.hpp"
 
 namespace scincus::analysis {
@@ -55,7 +55,7 @@ struct TrialAnalysis {
   std::optional<core::WaveParameters> wave;
   // /kinematics/curvature: the figures, the file and the times of maximal convexity.
   std::optional<core::Field> curvature;
-  std::optional<neuromech::RepresentationChoice> curvature_choice;  // timing_curvature = "auto"
+  std::optional<tracking::RepresentationChoice> curvature_choice;  // representation = "auto"
   double heading_rad = 0.0;
   std::optional<tracking::FieldOfView> field;  // where tracking searched (video tracked here)
   cv::Mat first_frame;  // the first tracked frame of the video, for the field's figure

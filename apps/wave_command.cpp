@@ -77,8 +77,10 @@ void run_wave(const WaveArguments& args) {
     throw core::SolveError(args.input, "wave fit", std::string(to_string(fit.termination)),
                            fit.message);
   }
+  // The estimator analyze uses, in the wave fit's heading frame.
   tracking::CurvatureOptions curvature_options;
-  const core::Field curvature = tracking::spline_curvature(tracks, curvature_options);
+  curvature_options.heading_rad = fit.heading_rad;
+  const core::Field curvature = tracking::body_curvature(tracks, curvature_options);
   const core::Field angles = tracking::segment_angles(tracks);
 
   if (!args.out.empty()) {

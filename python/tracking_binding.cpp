@@ -119,7 +119,7 @@ tracking::WaveFit fit_wave(const core::MarkerTracks& tracks, bool check, const s
 core::Field curvature(const core::MarkerTracks& tracks, const py::kwargs& kwargs) {
   const auto options = options_from_kwargs<tracking::CurvatureOptions>(kwargs, "curvature");
   py::gil_scoped_release release;
-  return tracking::spline_curvature(tracks, options);
+  return tracking::body_curvature(tracks, options);
 }
 
 }  // namespace
@@ -218,8 +218,10 @@ void register_tracking(py::module_& m) {
         fit_doc.c_str());
 
   const std::string curvature_doc =
-      "curvature(tracks, **settings)\n\nCurvature kappa(s, t) of the midline through the markers "
-      "(smoothing spline), 1/m, kappa > 0 where the body is concave on the animal's left.\n\n"
+      "curvature(tracks, **settings)\n\nCurvature kappa(s, t) of the midline through the markers, "
+      "1/m, kappa > 0 where the body is concave on the animal's left. The default representation "
+      "'auto' is the estimator of `scincus wave` and `analyze` (pass heading_rad=fit.heading_rad "
+      "for their numbers to the bit).\n\n"
       "Settings ([curvature] TOML keys, defaults):\n" +
       settings_doc<tracking::CurvatureOptions>();
   m.def("curvature", &curvature, py::arg("tracks"), curvature_doc.c_str());

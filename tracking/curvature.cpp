@@ -5,7 +5,6 @@
 #include <string>
 #include <vector>
 
-#include <fmt/format.h>
 #include <Eigen/Dense>
 
 #include "core/error.hpp"
@@ -65,27 +64,24 @@ void spline_derivatives(const SplineKnots& k, double s, double* d1, double* d2) 
 
 }  // namespace
 
+core::Field body_curvature(const core::MarkerTracks& tracks, const CurvatureOptions& options,
+                           RepresentationChoice* choice) {
+  validate(options, tracks.markers());
+  if (options.representation == "natural") return spline_curvature(tracks, options);
+  CurvatureOptions midline = options;
+  if (options.representation == "auto") {
+    const RepresentationChoice chosen = choose_representation(tracks, options);
+    midline.representation = chosen.representation;
+    if (choice) *choice = chosen;
+  }
+  return midline_curvature(tracks, midline);
+}
+
 core::Field spline_curvature(const core::MarkerTracks& tracks, const CurvatureOptions& options) {
-  if (options.min_markers < 3) {
-    throw core::InputError("", "min_markers", std::to_string(options.min_markers), "must be >= 3");
-  }
-  if (!(options.smoothing >= 0.0 && std::isfinite(options.smoothing))) {
-    throw core::InputError("", "smoothing", core::format_value(options.smoothing),
-                           "must be finite and >= 0");
-  }
+  CurvatureOptions natural = options;
+  natural.representation = "natural";
+  validate(natural, tracks.markers());
   const bool known_s = !options.marker_positions_s_m.empty();
-  if (known_s && int(options.marker_positions_s_m.size()) != tracks.markers()) {
-    throw core::InputError("", "marker_positions_s_m",
-                           std::to_string(options.marker_positions_s_m.size()) + " values",
-                           fmt::format("expected one per marker ({})", tracks.markers()));
-  }
-  for (std::size_t i = 1; known_s && i < options.marker_positions_s_m.size(); ++i) {
-    if (!(options.marker_positions_s_m[i] > options.marker_positions_s_m[i - 1])) {
-      throw core::InputError("", "marker_positions_s_m",
-                             core::format_value(options.marker_positions_s_m[i]),
-                             "must increase from snout to tail");
-    }
-  }
   core::Field field;
   field.name = "curvature";
   field.units = "1/m";

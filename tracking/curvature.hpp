@@ -17,33 +17,20 @@
 #include "core/field.hpp"
 #include "core/hdf5_file.hpp"
 #include "core/marker_tracks.hpp"
+#include "tracking/curvature_options.hpp"
+#include "tracking/midline_curvature.hpp"
 
 namespace scincus::tracking {
 
-struct CurvatureOptions {
-  // Body positions (arc length from the snout, m) where κ is reported. Empty: at the markers.
-  std::vector<double> positions_s_m;
-  // Smoothing: weight of the integrated squared second derivative relative to the squared
-  // misfit, in units of (mean marker spacing)^3. 0 interpolates.
-  double smoothing = 0.0;
-  int min_markers = 4;  // frames with fewer markers present give NaN
-  // The markers' body positions (arc length from the snout, m), when known (an inextensible body
-  // keeps them): the spline's parameter. Empty: cumulative chord length from marker 0 (then s is
-  // measured from marker 0, and chords slightly shorten the arc).
-  std::vector<double> marker_positions_s_m;
+// κ(s,t), 1/m, with core::kCurvatureSign, by options.representation: the natural spline
+// (spline_curvature) or the midline estimators (midline_curvature; with "auto" the choice made
+// and its prediction errors are returned in *choice when given). InputError for bad options.
+core::Field body_curvature(const core::MarkerTracks& tracks, const CurvatureOptions& options = {},
+                           RepresentationChoice* choice = nullptr);
 
-  template <class V>
-  void visit(V& v) {
-    v("positions_s_m", positions_s_m, "body positions from the snout, m (empty: the markers)");
-    v("smoothing", smoothing, "spline smoothing weight, in units of marker spacing^3");
-    v("min_markers", min_markers, "fewest markers a frame needs for a curvature");
-    v("marker_positions_s_m", marker_positions_s_m,
-      "markers' arc positions from the snout, m (empty: chord length from marker 0)");
-  }
-};
-
-// κ(s,t) from the smoothing spline, 1/m, with core::kCurvatureSign. NaN where a frame lacks markers
-// or a position lies outside the markers' span.
+// κ(s,t) from the (smoothing) natural spline whatever options.representation says, 1/m, with
+// core::kCurvatureSign. NaN where a frame lacks markers or a position lies outside the markers'
+// span.
 core::Field spline_curvature(const core::MarkerTracks& tracks,
                              const CurvatureOptions& options = {});
 

@@ -1,4 +1,4 @@
-// Time of maximal convexity from tracked markers (neuromech::midline_curvature + the event finder)
+// Time of maximal convexity from tracked markers (tracking::midline_curvature + the event finder)
 // against the exact time on three midline families built in tests/neuromech/midline_families.hpp,
 // none of them core::BodyWave. Reference: golden-section search on each family's closed-form
 // curvature at the electrode's body position.
@@ -11,8 +11,8 @@
 
 #include "core/error.hpp"
 #include "neuromech/events.hpp"
-#include "neuromech/midline_curvature.hpp"
 #include "tests/neuromech/midline_families.hpp"
+#include "tracking/midline_curvature.hpp"
 
 namespace scincus::neuromech {
 namespace {
@@ -49,11 +49,11 @@ TimingError convexity_error(const Midline& m, int markers, double noise_m, unsig
                             const std::string& representation) {
   const auto marker_s = testing::marker_positions(m, markers);
   const auto tracks = m.tracks(marker_s, kFps, kDuration, noise_m, seed);
-  MidlineCurvatureOptions options;
+  tracking::CurvatureOptions options;
   options.marker_positions_s_m = marker_s;
   options.positions_s_m = electrode_positions();
   options.representation = representation;
-  const auto field = midline_curvature(tracks, options);
+  const auto field = tracking::midline_curvature(tracks, options);
   TimingError error;
   for (core::Side side : {core::Side::left, core::Side::right}) {
     for (double s : options.positions_s_m) {
@@ -191,9 +191,9 @@ TEST(ConvexityTiming, AutoPicksTheFormThatSuitsTheFamily) {
           const auto marker_s = testing::marker_positions(m, markers);
           const auto tracks =
               m.tracks(marker_s, kFps, kDuration, noise, unsigned(markers * 31 + 3));
-          MidlineCurvatureOptions options;
+          tracking::CurvatureOptions options;
           options.marker_positions_s_m = marker_s;
-          const auto choice = choose_representation(tracks, options);
+          const auto choice = tracking::choose_representation(tracks, options);
           std::printf(
               "choice %-10s A/lambda %.2f markers %2d noise %.0e: %s (graph %.2e m, angle "
               "%.2e m, %d)\n",
@@ -211,12 +211,12 @@ TEST(ConvexityTiming, AutoPicksTheFormThatSuitsTheFamily) {
 TEST(MidlineCurvature, BadOptionsAreInputErrors) {
   const Midline m = family(Family::fixed_head, 0.2);
   const auto tracks = m.tracks(testing::marker_positions(m, 8), kFps, 0.1);
-  MidlineCurvatureOptions options;
+  tracking::CurvatureOptions options;
   options.marker_positions_s_m = {0.0, 0.1};
-  EXPECT_THROW(midline_curvature(tracks, options), core::InputError);
+  EXPECT_THROW(tracking::midline_curvature(tracks, options), core::InputError);
   options.marker_positions_s_m = {};
   options.representation = "spline";
-  EXPECT_THROW(midline_curvature(tracks, options), core::InputError);
+  EXPECT_THROW(tracking::midline_curvature(tracks, options), core::InputError);
 }
 
 }  // namespace

@@ -15,10 +15,10 @@
 
 #include "core/phase.hpp"
 #include "neuromech/cycles.hpp"
-#include "neuromech/midline_curvature.hpp"
 #include "neuromech/phase_lags.hpp"
 #include "neuromech/wave_speeds.hpp"
 #include "tests/neuromech/midline_families.hpp"
+#include "tracking/midline_curvature.hpp"
 
 namespace scincus::neuromech {
 namespace {
@@ -83,11 +83,11 @@ Measured measure(const Trial& trial) {
   const auto& m = trial.midline;
   const auto marker_s = testing::marker_positions(m, 10);
   const auto tracks = m.tracks(marker_s, kFps, kDuration, kNoiseM, 11);
-  MidlineCurvatureOptions options;
+  tracking::CurvatureOptions options;
   options.marker_positions_s_m = marker_s;
   for (const auto& e : trial.electrodes) options.positions_s_m.push_back(e.s_m);
   std::sort(options.positions_s_m.begin(), options.positions_s_m.end());
-  const auto field = midline_curvature(tracks, options);
+  const auto field = tracking::midline_curvature(tracks, options);
   // The period is the true one: the wave fit recovers f to 0.1 % (docs/tracking.md), which this
   // test does not exercise.
   const double T = m.period();

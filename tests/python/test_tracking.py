@@ -67,7 +67,9 @@ def test_curvature_matches_cli(cli, tracks_file, tmp_path):
     out = tmp_path / "out.h5"
     cli("wave", tracks_file, "--out", out)
     written = scincus.read_trial(out).curvature
-    kappa = scincus.curvature(scincus.read_trial(tracks_file).tracks)
+    tracks = scincus.read_trial(tracks_file).tracks
+    # `scincus wave` times the curvature in the wave fit's heading frame.
+    kappa = scincus.curvature(tracks, heading_rad=scincus.fit_wave(tracks).heading_rad)
     assert kappa.units == written.units and kappa.sign_convention == written.sign_convention
     assert np.array_equal(kappa.values, written.values, equal_nan=True)
     assert np.array_equal(kappa.times_s, written.times_s)
@@ -192,3 +194,23 @@ def test_track_refuses_frames_it_cannot_read():
         scincus.track(frames[0], fps=FPS, px_per_mm=4.0)
     with pytest.raises(TypeError, match="dtype bool"):
         scincus.track(frames > 0.5, fps=FPS, px_per_mm=4.0)
+
+
+def test_curvature_representations(tracks_file):
+    tracks = scincus.read_trial(tracks_file).tracks
+    auto = scincus.curvature(tracks)
+    natural = scincus.curvature(tracks, representation="natural")
+    assert np.isfinite(natural.values).mean() > 0.9
+    # Two estimators of one midline: close inside the body, not the same numbers. (At the end
+    # markers the natural spline's kappa is 0 by its end condition.)
+    a, n = auto.values[:, 1:-1], natural.values[:, 1:-1]
+    both = np.isfinite(a) & np.isfinite(n)
+    assert both.mean() > 0.9
+    assert not np.array_equal(a[both], n[both])
+    assert np.corrcoef(a[both], n[both])[0, 1] > 0.9
+    with pytest.raises(ValueError, match="representation"):
+        scincus.curvature(tracks, representation="spline")
+    with pytest.raises(ValueError, match="smoothing"):
+        scincus.curvature(tracks, smoothing=0.5)  # the midline estimators interpolate
+    smoothed = scincus.curvature(tracks, representation="natural", smoothing=0.5)
+    assert np.nanstd(smoothed.values) < np.nanstd(natural.values)

@@ -1,4 +1,4 @@
-#include "neuromech/midline_curvature.hpp"
+#include "tracking/midline_curvature.hpp"
 
 #include <algorithm>
 #include <array>
@@ -10,7 +10,7 @@
 #include "core/error.hpp"
 #include "core/units.hpp"
 
-namespace scincus::neuromech {
+namespace scincus::tracking {
 namespace {
 
 const double kNan = std::numeric_limits<double>::quiet_NaN();
@@ -228,31 +228,20 @@ void NotAKnotSpline::evaluate(double x, double* value, double* d1, double* d2) c
 
 namespace {
 
-void check_options(const core::MarkerTracks& tracks, const MidlineCurvatureOptions& options) {
-  if (options.min_markers < 3) {
-    throw core::InputError("", "min_markers", std::to_string(options.min_markers), "must be >= 3");
-  }
-  const auto& given = options.marker_positions_s_m;
-  if (!given.empty() && int(given.size()) != tracks.markers()) {
-    throw core::InputError("", "marker_positions_s_m", std::to_string(given.size()) + " values",
-                           "one per marker (" + std::to_string(tracks.markers()) + ")");
-  }
-  for (std::size_t i = 1; i < given.size(); ++i) {
-    if (!(given[i] > given[i - 1])) {
-      throw core::InputError("", "marker_positions_s_m", core::format_value(given[i]),
-                             "must increase from snout to tail");
-    }
-  }
-  const auto& r = options.representation;
-  if (r != "auto" && r != "graph" && r != "angle") {
-    throw core::InputError("", "representation", r, "auto, graph or angle");
+// The midline estimators' own checks besides validate(): they interpolate (no smoothing) and
+// "natural" is spline_curvature's.
+void check_options(const core::MarkerTracks& tracks, const CurvatureOptions& options) {
+  validate(options, tracks.markers());
+  if (options.representation == "natural") {
+    throw core::InputError("", "representation", options.representation,
+                           "auto, graph or angle (natural: spline_curvature)");
   }
 }
 
 // Body positions of the markers: known, or the mean chord length from marker 0 over the frames
 // where consecutive markers are both present (NaN past a marker never seen with its neighbour).
 std::vector<double> marker_body_positions(const core::MarkerTracks& tracks,
-                                          const MidlineCurvatureOptions& options) {
+                                          const CurvatureOptions& options) {
   if (!options.marker_positions_s_m.empty()) return options.marker_positions_s_m;
   std::vector<double> marker_s(std::size_t(tracks.markers()), kNan);
   double along = 0.0;
@@ -364,8 +353,8 @@ Eigen::Vector2d angle_prediction(const FrameMarkers& m, std::size_t i, double s)
 }  // namespace
 
 RepresentationChoice choose_representation(const core::MarkerTracks& tracks,
-                                           const MidlineCurvatureOptions& options) {
-  check_options(tracks, options);
+                                           const CurvatureOptions& options) {
+  validate(options, tracks.markers());
   const std::vector<double> marker_s = marker_body_positions(tracks, options);
   const double heading = record_heading(tracks, options.heading_rad);
   RepresentationChoice choice;
@@ -396,8 +385,7 @@ RepresentationChoice choose_representation(const core::MarkerTracks& tracks,
   return choice;
 }
 
-core::Field midline_curvature(const core::MarkerTracks& tracks,
-                              const MidlineCurvatureOptions& options) {
+core::Field midline_curvature(const core::MarkerTracks& tracks, const CurvatureOptions& options) {
   check_options(tracks, options);
   const bool angle = options.representation == "angle" ||
                      (options.representation == "auto" &&
@@ -425,4 +413,4 @@ core::Field midline_curvature(const core::MarkerTracks& tracks,
   return field;
 }
 
-}  // namespace scincus::neuromech
+}  // namespace scincus::tracking
