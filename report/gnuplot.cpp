@@ -14,9 +14,10 @@
 namespace scincus::report {
 namespace {
 
-// A gnuplot double-quoted string (the terminals run noenhanced, so only quotes and backslashes
-// need escaping).
-std::string quoted(const std::string& text) {
+// A gnuplot double-quoted string (the terminals run noenhanced, so only quotes, backslashes and
+// newlines need escaping). Not named "quoted": for a non-const std::string argument, ADL would
+// pick std::quoted's non-const overload over it, which leaves a newline raw and breaks the script.
+std::string gnuplot_string(const std::string& text) {
   std::string out = "\"";
   for (char c : text) {
     if (c == '"' || c == '\\') out += '\\';
@@ -121,13 +122,23 @@ void readable_ticks(std::ostringstream& gp, const char* axis, const Panel& panel
   gp << "  set " << axis << " " << number(tick_step(range->second - range->first, most)) << "\n";
 }
 
+// The panel's title with its notes as further lines: above the axes, never on the data. (Pass
+// the result on as a temporary or a const string: a non-const std::string lvalue binds better to
+// std::quoted's non-const overload, found by ADL, than to gnuplot_string() above, and std::quoted
+// leaves the newline raw.)
+std::string title_with_notes(const Panel& panel) {
+  std::string title = panel.title;
+  for (const auto& note : panel.notes) title += (title.empty() ? "" : "\n") + note;
+  return title;
+}
+
 void panel_script(std::ostringstream& gp, const Panel& panel, const std::string& data_file,
                   Blocks& blocks, int panel_count) {
   gp << "  reset\n";
   gp << "  set grid lc rgb '#dddddd'\n";
-  gp << "  set title " << quoted(panel.title) << "\n";
-  gp << "  set xlabel " << quoted(panel.x_label) << "\n";
-  gp << "  set ylabel " << quoted(panel.y_label) << "\n";
+  gp << "  set title " << gnuplot_string(title_with_notes(panel)) << "\n";
+  gp << "  set xlabel " << gnuplot_string(panel.x_label) << "\n";
+  gp << "  set ylabel " << gnuplot_string(panel.y_label) << "\n";
   // Below the axes, so that no legend covers a point; autoscaled axes get a margin, so that no
   // point sits on the frame and no point label is cut at the edge.
   // gnuplot 5.4 leaves too little bottom margin for a legend below the axes and draws it over the
@@ -148,7 +159,7 @@ void panel_script(std::ostringstream& gp, const Panel& panel, const std::string&
                                   [](const Series& s) { return s.second_axis; });
   const int most_intervals = panel_count > 2 ? 4 : 8;
   if (second) {
-    gp << "  set y2label " << quoted(panel.y2_label) << "\n";
+    gp << "  set y2label " << gnuplot_string(panel.y2_label) << "\n";
     readable_ticks(gp, "y2tics", panel, true, most_intervals);
   }
   if (second || panel_count > 2) readable_ticks(gp, "ytics", panel, false, most_intervals);
@@ -166,32 +177,27 @@ void panel_script(std::ostringstream& gp, const Panel& panel, const std::string&
   int object = 1;
   for (const auto& shade : panel.shades) {
     gp << "  set object " << object++ << " rect from " << number(shade.x_from) << ", graph 0 to "
-       << number(shade.x_to) << ", graph 1 fc rgb " << quoted(shade.color)
+       << number(shade.x_to) << ", graph 1 fc rgb " << gnuplot_string(shade.color)
        << " fs solid 0.6 noborder behind\n";
   }
   int label = 1;
-  double y_note = 0.95;
-  for (const auto& note : panel.notes) {
-    gp << "  set label " << label++ << " " << quoted(note) << " at graph 0.02, graph "
-       << number(y_note) << " font ',9'\n";
-    y_note -= 0.06;
-  }
   std::vector<std::string> plots;
   for (const auto& series : panel.series) {
     if (!has_points(series)) continue;
     const int index = blocks.add_series(series);
     std::string columns = series.style == SeriesStyle::errorbars ? "1:2:3" : "1:2";
-    std::string item = fmt::format("{} index {} using {} with {} lw {}", quoted(data_file), index,
-                                   columns, style_text(series.style), number(series.line_width));
-    if (!series.color.empty()) item += " lc rgb " + quoted(series.color);
+    std::string item =
+        fmt::format("{} index {} using {} with {} lw {}", gnuplot_string(data_file), index, columns,
+                    style_text(series.style), number(series.line_width));
+    if (!series.color.empty()) item += " lc rgb " + gnuplot_string(series.color);
     if (series.style == SeriesStyle::filled_steps) item += " fs transparent solid 0.35 noborder";
     if (series.second_axis) item += " axes x1y2";
-    item += series.title.empty() ? " notitle" : " title " + quoted(series.title);
+    item += series.title.empty() ? " notitle" : " title " + gnuplot_string(series.title);
     plots.push_back(item);
     if (!series.labels.empty()) {
       for (std::size_t i = 0; i < series.labels.size() && i < series.x.size(); ++i) {
         if (!std::isfinite(series.x[i]) || !std::isfinite(series.y[i])) continue;
-        gp << "  set label " << label++ << " " << quoted(series.labels[i]) << " at first "
+        gp << "  set label " << label++ << " " << gnuplot_string(series.labels[i]) << " at first "
            << number(series.x[i]) << (series.second_axis ? ", second " : ", first ")
            << number(series.y[i]) << " offset 0.8, 0.8 font ',8'\n";
       }
@@ -233,10 +239,10 @@ void heatmap_script(std::ostringstream& gp, const Heatmap& map, const std::strin
   }
   if (!(extent > 0.0)) extent = 1.0;
   gp << "  reset\n";
-  gp << "  set title " << quoted(map.title) << "\n";
-  gp << "  set xlabel " << quoted(map.x_label) << "\n";
-  gp << "  set ylabel " << quoted(map.y_label) << "\n";
-  gp << "  set cblabel " << quoted(map.cb_label) << "\n";
+  gp << "  set title " << gnuplot_string(map.title) << "\n";
+  gp << "  set xlabel " << gnuplot_string(map.x_label) << "\n";
+  gp << "  set ylabel " << gnuplot_string(map.y_label) << "\n";
+  gp << "  set cblabel " << gnuplot_string(map.cb_label) << "\n";
   gp << "  set view map\n  set pm3d map corners2color c1\n  unset key\n  set yrange [*:*] "
         "reverse\n";
   if (map.symmetric) {
@@ -247,9 +253,9 @@ void heatmap_script(std::ostringstream& gp, const Heatmap& map, const std::strin
   }
   const std::string& sign = map.sign_note.empty() ? field.sign_convention : map.sign_note;
   if (!sign.empty()) {
-    gp << "  set label 1 " << quoted(sign) << " at screen 0.02, screen 0.02 font ',8'\n";
+    gp << "  set label 1 " << gnuplot_string(sign) << " at screen 0.02, screen 0.02 font ',8'\n";
   }
-  gp << "  splot " << quoted(data_file) << " using 1:2:3 with pm3d notitle\n";
+  gp << "  splot " << gnuplot_string(data_file) << " using 1:2:3 with pm3d notitle\n";
 }
 
 }  // namespace
@@ -269,7 +275,8 @@ std::string gnuplot_script(const Figure& figure, const RenderOptions& options) {
     const bool multiplot = panels > 1 || !figure.caption.empty();
     if (multiplot) {
       body << "  set multiplot layout " << panels << ",1";
-      if (!figure.caption.empty()) body << " title " << quoted(figure.caption) << " font ',9'";
+      if (!figure.caption.empty())
+        body << " title " << gnuplot_string(figure.caption) << " font ',9'";
       body << "\n";
     }
     for (const auto& panel : figure.panels) {
@@ -285,16 +292,16 @@ std::string gnuplot_script(const Figure& figure, const RenderOptions& options) {
   std::vector<std::pair<std::string, std::string>> outputs;
   if (options.png) {
     outputs.emplace_back(fmt::format("pngcairo size {},{} noenhanced font {}", figure.width_px,
-                                     height, quoted(options.font)),
+                                     height, gnuplot_string(options.font)),
                          figure.name + ".png");
   }
   if (options.svg) {
     outputs.emplace_back(fmt::format("svg size {},{} noenhanced font {} background '#ffffff'",
-                                     figure.width_px, height, quoted(options.font)),
+                                     figure.width_px, height, gnuplot_string(options.font)),
                          figure.name + ".svg");
   }
   for (const auto& [terminal, file] : outputs) {
-    gp << "set terminal " << terminal << "\nset output " << quoted(file) << "\n"
+    gp << "set terminal " << terminal << "\nset output " << gnuplot_string(file) << "\n"
        << body.str() << "set output\n";
   }
   return gp.str();

@@ -38,7 +38,7 @@ struct Panel {
   std::vector<Series> series;
   std::vector<Shade> shades;
   std::optional<std::pair<double, double>> x_range, y_range;
-  std::vector<std::string> notes;     // lines of small text in the panel's corner
+  std::vector<std::string> notes;     // lines under the panel's title (off the data)
   bool key = true;                    // the legend, drawn below the axes (never on the data)
   bool log_x = false, log_y = false;  // logarithmic axes (non-positive values are not drawn)
 };

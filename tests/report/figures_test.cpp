@@ -67,6 +67,11 @@ TEST(Figures, LinePlotRendersToPngAndSvgWithScript) {
   const std::string script = scincus::testing::read_file(files.script);
   EXPECT_NE(script.find("phase_lag.dat"), std::string::npos);
   EXPECT_NE(script.find("pngcairo"), std::string::npos);
+  // The panel's note is a line under its title, not a label on the data.
+  EXPECT_NE(script.find("\\nsign: lag > 0 when the onset follows maximal convexity\""),
+            std::string::npos)
+      << script;
+  EXPECT_EQ(script.find("at graph 0.02"), std::string::npos) << script;
 }
 
 TEST(Figures, StackedPanelsAndEmptySeries) {
