@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "core/error.hpp"
+#include "emg/edge_refinement.hpp"
 #include "emg/envelope.hpp"
 #include "emg/filters.hpp"
 #include "emg/spectra.hpp"
@@ -64,6 +65,7 @@ struct RestWindow {
 // channel and stage cost more in page faults than the arithmetic (60 s at 10 kHz: 3x the CPU time).
 struct Workspace {
   std::vector<double> filtered, processed, fraction;
+  std::vector<double> conditioned;  // before the band-pass (refinement's one-sided passes)
   std::vector<unsigned char> hit;
   std::vector<int> prefix;
 };
@@ -217,51 +219,6 @@ std::vector<Interval> bonato_intervals(const std::vector<double>& x, double sigm
   return intervals;
 }
 
-// Maximum-likelihood change point of the variance of a zero-mean signal (the filtered EMG): on one
-// side of k the rest variance sigma0² (known from the rest window), on the other a variance
-// estimated from the samples. A detector's crossing of a smoothed envelope sits early or late by
-// the envelope's smoothing, depending on the SNR; the change point of the raw band-passed signal
-// does not (Lidierth-style refinement, here as an exact likelihood maximization over a window).
-// rest_first: rest before k (an onset) or after (an offset).
-// at_bound: the maximum fell on the first or last candidate (the true change point is likely
-// outside the window); the fallback is returned then.
-std::size_t change_point(const std::vector<double>& x, std::size_t lo, std::size_t hi,
-                         double sigma0_sq, bool rest_first, std::size_t fallback, bool& at_bound) {
-  at_bound = false;
-  if (hi <= lo + 4 || !(sigma0_sq > 0)) return fallback;
-  // Prefix sums of x² over the window only, indexed from lo.
-  thread_local std::vector<double> prefix_sq;
-  prefix_sq.assign(hi - lo + 1, 0.0);
-  for (std::size_t i = lo; i < hi; ++i) prefix_sq[i - lo + 1] = prefix_sq[i - lo] + x[i] * x[i];
-  const double log_s0 = std::log(sigma0_sq);
-  double best = -std::numeric_limits<double>::infinity();
-  std::size_t best_k = fallback;
-  for (std::size_t k = lo + 2; k + 2 <= hi; ++k) {
-    const double s_before = prefix_sq[k - lo];
-    const double s_after = prefix_sq[hi - lo] - prefix_sq[k - lo];
-    const double n_before = double(k - lo), n_after = double(hi - k);
-    double ll;
-    if (rest_first) {
-      const double var = std::max(s_after / n_after, 1e-300);
-      if (var <= sigma0_sq) continue;
-      ll = -0.5 * s_before / sigma0_sq - 0.5 * n_before * log_s0 - 0.5 * n_after * std::log(var);
-    } else {
-      const double var = std::max(s_before / n_before, 1e-300);
-      if (var <= sigma0_sq) continue;
-      ll = -0.5 * n_before * std::log(var) - 0.5 * s_after / sigma0_sq - 0.5 * n_after * log_s0;
-    }
-    if (ll > best) {
-      best = ll;
-      best_k = k;
-    }
-  }
-  if (best > -std::numeric_limits<double>::infinity() && (best_k == lo + 2 || best_k + 2 == hi)) {
-    at_bound = true;
-    return fallback;
-  }
-  return best_k;
-}
-
 // Mean square of x[start, end) after a causal high-pass, run from `lead`
 // samples earlier so its start-up transient has died out (power needs no zero phase).
 double highband_power(const std::vector<double>& x, std::size_t start, std::size_t end,
@@ -291,18 +248,52 @@ int reject_spikes(std::vector<Interval>& intervals, const std::vector<double>& f
   return int(before - intervals.size());
 }
 
+// The signal refinement reads: the conditioned record (detrended, hum subtracted) with the
+// band-pass to run one-sided over each edge's window (emg/edge_refinement.hpp), or, without one,
+// the zero-phase filtered signal itself.
+struct OneSidedBand {
+  const std::vector<double>* conditioned = nullptr;
+  const Sos* band = nullptr;
+  const RiseModel* rises = nullptr;  // of band at this rate
+};
+
 // Moves each onset/offset to the variance change point within ±refine_window_ms, never past the
 // neighbouring bursts (the previous one's refined offset, the next one's detected onset) nor past
 // the burst's own middle. An edge whose change point falls on the search bound stays at the
-// crossing and is flagged.
+// crossing and is flagged. Onsets are read on the causal pass, offsets on the anti-causal one.
 void refine_intervals(std::vector<Interval>& intervals, std::vector<BurstFlags>& flags,
                       const std::vector<double>& filtered, RestWindow rest, double fs_hz,
-                      const BurstOptions& options) {
+                      const BurstOptions& options, OneSidedBand one_sided) {
   const std::size_t n = filtered.size();
+  const bool passes = one_sided.conditioned && one_sided.band && one_sided.rises;
+  // Lead-in of each pass: the start-up transient down to 1 % in amplitude (1e-4 in power).
+  const std::size_t lead = passes ? std::size_t(settling_samples(*one_sided.band, 1e-2)) : 0;
+  thread_local std::vector<double> segment;
+  // The samples [lo, hi) of the signal an edge is read on.
+  auto window = [&](std::size_t lo, std::size_t hi, PassDirection direction) {
+    if (!passes) return std::span<const double>(filtered.data() + lo, hi - lo);
+    one_sided_pass(*one_sided.conditioned, lo, hi, *one_sided.band, lead, direction, segment);
+    return std::span<const double>(segment);
+  };
   double rest_sq = 0.0;
-  for (std::size_t i = rest.start; i < rest.end; ++i) rest_sq += filtered[i] * filtered[i];
+  for (double v : window(rest.start, rest.end, PassDirection::causal)) rest_sq += v * v;
   const double sigma0_sq = rest_sq / double(std::max<std::size_t>(1, rest.end - rest.start));
   const std::size_t w = std::max<std::size_t>(4, samples_of(options.refine_window_ms, fs_hz));
+  auto edge = [&](std::size_t lo, std::size_t hi, bool onset, std::size_t fallback, bool& bound) {
+    bound = false;
+    if (hi <= lo + 4) return fallback;
+    const auto x = window(lo, hi, onset ? PassDirection::causal : PassDirection::anticausal);
+    std::size_t k = variance_change_point(x, sigma0_sq, onset, bound);
+    if (k == no_change_point || bound) return fallback;
+    if (!passes) return lo + k;
+    const std::size_t start = ramp_start(x, sigma0_sq, onset, k, *one_sided.rises);
+    // A rise reaching the window's first candidate may begin beyond it: flagged like a step there.
+    if (onset ? start <= 2 : start + 2 >= x.size()) {
+      bound = true;
+      return fallback;
+    }
+    return lo + start;
+  };
   for (std::size_t i = 0; i < intervals.size(); ++i) {
     auto& iv = intervals[i];
     const std::size_t previous_end = i > 0 ? intervals[i - 1].offset : 0;
@@ -313,12 +304,12 @@ void refine_intervals(std::vector<Interval>& intervals, std::vector<BurstFlags>&
     if (original_onset > 0) {
       const std::size_t lo = std::max(previous_end, original_onset > w ? original_onset - w : 0);
       const std::size_t hi = std::min(mid, original_onset + w);
-      iv.onset = change_point(filtered, lo, hi, sigma0_sq, true, original_onset, onset_bound);
+      iv.onset = edge(lo, hi, true, original_onset, onset_bound);
     }
     if (original_offset < n) {
       const std::size_t lo = std::max(mid, original_offset > w ? original_offset - w : 0);
       const std::size_t hi = std::min(next_start, original_offset + w);
-      iv.offset = change_point(filtered, lo, hi, sigma0_sq, false, original_offset, offset_bound);
+      iv.offset = edge(lo, hi, false, original_offset, offset_bound);
     }
     if (iv.offset <= iv.onset) {
       iv.onset = original_onset;
@@ -527,7 +518,7 @@ namespace {
 
 ChannelBursts detect_filtered(const std::vector<double>& filtered, double fs_hz,
                               double time_offset_s, const BurstOptions& options, int channel_index,
-                              Workspace& work) {
+                              Workspace& work, OneSidedBand one_sided = {}) {
   ChannelBursts result;
   result.fs_hz = fs_hz;
   result.rest_auto = options.rest_auto;
@@ -591,7 +582,7 @@ ChannelBursts detect_filtered(const std::vector<double>& filtered, double fs_hz,
   });
   flags.assign(intervals.size(), BurstFlags{});
   if (options.refine) {
-    refine_intervals(intervals, flags, filtered, rest, fs_hz, options);
+    refine_intervals(intervals, flags, filtered, rest, fs_hz, options, one_sided);
     result.merged_after_refine = merge_close(intervals, flags, min_gap);
     for (const auto& f : flags)
       result.refined_at_bound += int(f.onset_at_bound) + f.offset_at_bound;
@@ -657,6 +648,7 @@ EmgAnalysis analyze_emg(const core::EmgRecording& recording, const BurstOptions&
   const Sos sos = design_filter(fs_hz, options);
   const int padlen = settling_samples(sos);
   const HumOptions hum_settings = hum_options(options);
+  const RiseModel rises = options.refine ? make_rise_model(sos, fs_hz) : RiseModel{};
   Workspace work;
   for (int c = 0; c < recording.channel_count(); ++c) {
     auto start = std::chrono::steady_clock::now();
@@ -685,6 +677,10 @@ EmgAnalysis analyze_emg(const core::EmgRecording& recording, const BurstOptions&
     HumReport hum = detect_hum(x, fs_hz, hum_settings);
     if (options.hum_method == HumMethod::subtract) subtract_hum(x, fs_hz, hum_settings, hum);
     const auto notched = notch_frequencies(fs_hz, options, hum);
+    // Refinement's one-sided passes need the record before the band-pass. Not with the notch
+    // method: its notches ring for seconds, longer than any pass could lead in.
+    const bool one_sided = options.refine && notched.empty();
+    if (one_sided) work.conditioned = x;
     if (notched.empty()) {
       // Even padding (no edge transients on noise).
       sosfiltfilt(sos, x, padlen, Padding::even, {}, fs_hz);
@@ -696,7 +692,10 @@ EmgAnalysis analyze_emg(const core::EmgRecording& recording, const BurstOptions&
     }
     analysis.filter_s += seconds_since(start);
     start = std::chrono::steady_clock::now();
-    ChannelBursts channel = detect_filtered(x, fs_hz, recording.time_offset_s, options, c, work);
+    const OneSidedBand band =
+        one_sided ? OneSidedBand{&work.conditioned, &sos, &rises} : OneSidedBand{};
+    ChannelBursts channel =
+        detect_filtered(x, fs_hz, recording.time_offset_s, options, c, work, band);
     analysis.detect_s += seconds_since(start);
     channel.name = name;
     channel.hum = std::move(hum);

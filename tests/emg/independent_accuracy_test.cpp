@@ -86,18 +86,19 @@ void expect_gaps_hold(const EmgAnalysis& analysis, double min_gap_s) {
   }
 }
 
-// Criteria (the issue's): ≤ 8 ms median onset error at 3 dB, ≤ 2 % missed, ≤ 1 false burst per 100
-// true ones, and at least as good as the reference on the same arrays. At 10 dB the issue asks
-// ≤ 2 ms; on this generator the pipeline reaches 2.4–2.7 ms (2.2 ms without its ECG and hum:
-// the 2–5 ms smooth rises and lognormal amplitudes spread the refined onsets), so the bound
-// asserted is 3 ms and docs/emg.md reports the shortfall. Defaults throughout (mains auto): the hum
-// is found and removed per channel. 4 kHz, 30 s, 8 channels at 50 Hz and 4 at 60 Hz.
+// Criteria (the issue's): ≤ 2 ms median onset error at 10 dB and ≤ 8 ms at 3 dB, ≤ 2 % missed,
+// ≤ 1 false burst per 100 true ones, and at least as good as the reference on the same arrays.
+// The truth onset is the first sample of each 2–5 ms raised-cosine rise; refinement fits a rise
+// on the causal band-pass (emg/edge_refinement.hpp), 1.6–1.8 ms at 10 dB. Before, the step model
+// on the zero-phase signal reached 2.3–2.4 ms, a late bias in the rise (+2.3 ms once the filter's
+// precursor no longer pulled onsets early). Defaults throughout (mains auto): the hum is found and
+// removed per channel. 4 kHz, 30 s, 8 channels at 50 Hz and 4 at 60 Hz.
 TEST(IndependentEmg, OnsetAccuracyAt10And3Db) {
   struct Case {
     double snr_db, hum_hz, fs_hz, max_median_ms;
     int channels;
   };
-  for (const Case& k : {Case{10, 50, 4000, 3, 8}, Case{3, 50, 4000, 8, 8}, Case{10, 60, 4000, 3, 4},
+  for (const Case& k : {Case{10, 50, 4000, 2, 8}, Case{3, 50, 4000, 8, 8}, Case{10, 60, 4000, 2, 4},
                         Case{3, 60, 4000, 8, 4}}) {
     IndependentEmgOptions o;
     o.seed = unsigned(100 + k.snr_db + k.hum_hz);

@@ -1,0 +1,160 @@
+// Onset accuracy on a third construction (tests/emg/ramped_emg.hpp: moving-average-difference
+// carriers, LINEAR rises of 0–10 ms and falls of 5–15 ms, gamma amplitudes, coloured baseline,
+// 50 Hz), so that the refinement's rise fit is not judged only on the raised-cosine rises of
+// tests/emg/independent_emg.hpp it was developed against.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "emg/bursts.hpp"
+#include "tests/emg/independent_emg.hpp"
+#include "tests/emg/ramped_emg.hpp"
+
+namespace scincus::emg {
+namespace {
+
+using testing::make_ramped_emg;
+using testing::RampedEmgOptions;
+
+// Signed onset errors (found − true, s) of the truth bursts the detector found, matched by largest
+// overlap on the channel (the scorer of tests/emg/independent_emg.hpp, with the sign kept), and
+// each truth burst's rise.
+struct Signed {
+  std::vector<double> errors_s, rises_s;
+};
+Signed signed_errors(const testing::RampedEmg& record, const core::BurstTable& found) {
+  Signed out;
+  for (std::size_t j = 0; j < record.truth.size(); ++j) {
+    const auto& t = record.truth[j];
+    const core::Burst* best = nullptr;
+    double best_overlap = 0.0;
+    for (const auto& d : found) {
+      const double o = std::min(d.offset_s, t.offset_s) - std::max(d.onset_s, t.onset_s);
+      if (d.channel == t.channel && o > best_overlap) {
+        best_overlap = o;
+        best = &d;
+      }
+    }
+    if (!best) continue;
+    out.errors_s.push_back(best->onset_s - t.onset_s);
+    out.rises_s.push_back(record.rise_s[j]);
+  }
+  return out;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+// Each truth burst's in-band power over its channel's rest window, on the pipeline's filtered
+// signal (what the detector sees).
+std::vector<double> inband_ratios(const testing::RampedEmg& record, const EmgAnalysis& analysis,
+                                  const BurstOptions& options) {
+  const auto& recording = record.recording;
+  std::vector<double> ratios(record.truth.size());
+  for (int c = 0; c < recording.channel_count(); ++c) {
+    std::vector<double> x(recording.samples.row(c).data(),
+                          recording.samples.row(c).data() + recording.sample_count());
+    filter_channel(x, recording.fs_hz, options);
+    auto power = [&](double from_s, double to_s) {
+      const auto i0 = std::size_t(from_s * recording.fs_hz);
+      const auto i1 = std::size_t(to_s * recording.fs_hz);
+      double sum = 0.0;
+      for (std::size_t i = i0; i < i1; ++i) sum += x[i] * x[i];
+      return sum / double(i1 - i0);
+    };
+    const auto& channel = analysis.channels[std::size_t(c)];
+    const double rest = power(channel.rest_start_s, channel.rest_end_s);
+    for (std::size_t j = 0; j < record.truth.size(); ++j) {
+      const auto& t = record.truth[j];
+      if (t.channel == c) ratios[j] = power(t.onset_s, t.offset_s) / rest;
+    }
+  }
+  return ratios;
+}
+
+// The criteria at 10 dB (≤ 2 ms median, ≤ 2 % missed, ≤ 1 false per 100) and the onset
+// bound at 3 dB (≤ 8 ms), defaults throughout. At 3 dB this construction is harder than the
+// independent one at the same nominal SNR (its carriers put part of their power above the 450 Hz
+// band edge, and gamma(8) amplitudes fall below half the mean 5 % of the time: a median burst has
+// 6× the rest's in-band power, the weakest tenth under 3.3×): about 10 % are missed, by the
+// envelope threshold (h = 4): refinement only moves edges, it neither finds nor loses bursts. What
+// is asserted there is that only weak bursts are missed: each below the median burst's in-band
+// power.
+TEST(RampedEmg, OnsetAccuracyAt10And3Db) {
+  for (double snr_db : {10.0, 3.0}) {
+    RampedEmgOptions o;
+    o.fs_hz = 4000.0;
+    o.snr_db = snr_db;
+    o.seed = unsigned(7 + snr_db);
+    const auto record = make_ramped_emg(o);
+    BurstOptions options;
+    const auto analysis = analyze_emg(record.recording, options);
+    const auto found = analysis.bursts();
+    const auto score = testing::score_independent(record.truth, found);
+    const std::string label = std::to_string(int(snr_db)) + " dB";
+    ASSERT_GT(score.truth, 300) << label;
+    EXPECT_LE(score.median_onset_error_s(), (snr_db >= 10 ? 2e-3 : 8e-3)) << label;
+    EXPECT_LE(double(score.false_bursts), 0.01 * score.truth) << label;
+    double strongest_missed = 0.0, median_burst = 0.0;
+    if (snr_db >= 10) {
+      EXPECT_LE(double(score.missed), 0.02 * score.truth) << label;
+    } else {
+      const auto ratios = inband_ratios(record, analysis, options);
+      median_burst = median(ratios);
+      for (std::size_t j = 0; j < record.truth.size(); ++j) {
+        const auto& t = record.truth[j];
+        bool any = false;
+        for (const auto& d : found) {
+          any |= d.channel == t.channel &&
+                 std::min(d.offset_s, t.offset_s) > std::max(d.onset_s, t.onset_s);
+        }
+        if (!any) strongest_missed = std::max(strongest_missed, ratios[j]);
+      }
+      EXPECT_LT(strongest_missed, median_burst) << label;
+    }
+    std::printf(
+        "[ ramped %s ] %d bursts: median onset %.2f ms, missed %d (in-band power of the "
+        "strongest missed %.1fx rest, median burst %.1fx), false %d\n",
+        label.c_str(), score.truth, score.median_onset_error_s() * 1e3, score.missed,
+        strongest_missed, median_burst, score.false_bursts);
+  }
+}
+// Bursts that start as steps (no rise) at 30 dB: the onset is the first active sample, neither
+// early (the zero-phase filter's precursor) nor late (the causal pass's delay), to a sample.
+TEST(RampedEmg, StepOnsetsAreUnbiased) {
+  RampedEmgOptions o;
+  o.fs_hz = 4000.0;
+  o.snr_db = 30.0;
+  o.max_rise_s = 0.0;
+  const auto record = make_ramped_emg(o);
+  const auto found = signed_errors(record, analyze_emg(record.recording, BurstOptions{}).bursts());
+  ASSERT_GT(found.errors_s.size(), 300u);
+  EXPECT_LE(std::abs(median(found.errors_s)), 0.25e-3);
+}
+
+// The rise fit at 10 dB: short rises (under 2 ms) end within half a millisecond of their truth;
+// what is left grows with the rise (the first part of a long linear rise is below the noise).
+TEST(RampedEmg, OnsetErrorBySplitRise) {
+  RampedEmgOptions o;
+  o.fs_hz = 4000.0;
+  o.snr_db = 10.0;
+  o.seed = 17;
+  const auto record = make_ramped_emg(o);
+  const auto found = signed_errors(record, analyze_emg(record.recording, BurstOptions{}).bursts());
+  std::vector<double> short_rises, long_rises;
+  for (std::size_t i = 0; i < found.errors_s.size(); ++i) {
+    (found.rises_s[i] < 0.002 ? short_rises : long_rises).push_back(found.errors_s[i]);
+    if (found.rises_s[i] >= 0.008) long_rises.push_back(found.errors_s[i]);
+  }
+  ASSERT_GT(short_rises.size(), 40u);
+  EXPECT_LE(std::abs(median(short_rises)), 0.5e-3);
+  EXPECT_LE(median(long_rises), 3e-3);
+}
+
+}  // namespace
+}  // namespace scincus::emg
