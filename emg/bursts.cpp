@@ -279,11 +279,12 @@ void refine_intervals(std::vector<Interval>& intervals, std::vector<BurstFlags>&
   for (double v : window(rest.start, rest.end, PassDirection::causal)) rest_sq += v * v;
   const double sigma0_sq = rest_sq / double(std::max<std::size_t>(1, rest.end - rest.start));
   const std::size_t w = std::max<std::size_t>(4, samples_of(options.refine_window_ms, fs_hz));
+  const std::size_t block = std::max<std::size_t>(1, samples_of(rise_block_ms, fs_hz));
   auto edge = [&](std::size_t lo, std::size_t hi, bool onset, std::size_t fallback, bool& bound) {
     bound = false;
     if (hi <= lo + 4) return fallback;
     const auto x = window(lo, hi, onset ? PassDirection::causal : PassDirection::anticausal);
-    std::size_t k = variance_change_point(x, sigma0_sq, onset, bound);
+    std::size_t k = variance_change_point(x, sigma0_sq, onset, bound, block);
     if (k == no_change_point || bound) return fallback;
     if (!passes) return lo + k;
     const std::size_t start = ramp_start(x, sigma0_sq, onset, k, *one_sided.rises);

@@ -75,7 +75,7 @@ struct BurstOptions {
   // broadband; QRS-like spikes put their energy below ~40 Hz, so they raise only the low band.
   double spike_reject_hz = 100.0;  // 0 = off; must lie below band_high_hz
   double spike_power_ratio = 2.0;
-  bool refine = true;              // move each onset/offset to the variance change point nearby
+  bool refine = true;  // move each onset/offset to the start of its rise (emg/edge_refinement.hpp)
   double refine_window_ms = 40.0;  // search half-width around the detected crossing
   bool median_frequency = true;    // Welch median frequency of each burst (FFTW)
   int psd_segment = 256;           // Welch segment length for the per-burst spectra

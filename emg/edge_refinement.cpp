@@ -7,33 +7,43 @@
 namespace scincus::emg {
 
 std::size_t variance_change_point(std::span<const double> x, double sigma0_sq, bool rest_first,
-                                  bool& at_bound) {
+                                  bool& at_bound, std::size_t block) {
   at_bound = false;
   const std::size_t n = x.size();
   if (n <= 4 || !(sigma0_sq > 0)) return no_change_point;
+  block = std::max<std::size_t>(1, block);
   thread_local std::vector<double> prefix_sq;
   prefix_sq.assign(n + 1, 0.0);
   for (std::size_t i = 0; i < n; ++i) prefix_sq[i + 1] = prefix_sq[i] + x[i] * x[i];
   const double log_s0 = std::log(sigma0_sq);
+  // Gaussian log-likelihood with the change at k: the rest side −½(S/σ0² + m·log σ0²), the active
+  // side at its own estimate v = S/m, −½·m·(log v + 1). The "+1" depends on where the change is:
+  // without it every sample moved to the active side gains ½ and the estimate drifts early at
+  // low SNR. −inf where the active side is not above the rest.
+  auto likelihood = [&](std::size_t k) {
+    const double s_before = prefix_sq[k], s_after = prefix_sq[n] - prefix_sq[k];
+    const double m_rest = double(rest_first ? k : n - k), m_active = double(n) - m_rest;
+    const double v = (rest_first ? s_after : s_before) / m_active;
+    if (!(v > sigma0_sq)) return -std::numeric_limits<double>::infinity();
+    return -0.5 * ((rest_first ? s_before : s_after) / sigma0_sq + m_rest * log_s0) -
+           0.5 * m_active * (std::log(v) + 1);
+  };
   double best = -std::numeric_limits<double>::infinity();
   std::size_t best_k = no_change_point;
-  for (std::size_t k = 2; k + 2 <= n; ++k) {
-    const double n_before = double(k), n_after = double(n - k);
-    const double s_before = prefix_sq[k], s_after = prefix_sq[n] - prefix_sq[k];
-    // Gaussian log-likelihoods: the rest side −½(S/σ0² + m·log σ0²); the active side at its own
-    // estimate v = S/m, −½·m·(log v + 1). The "+1" depends on where the change is: without it
-    // every sample moved to the active side gains ½, and the estimate drifts early at low SNR.
-    const double s_rest = rest_first ? s_before : s_after;
-    const double m_rest = rest_first ? n_before : n_after;
-    const double m_active = rest_first ? n_after : n_before;
-    const double v = std::max((rest_first ? s_after : s_before) / m_active, 1e-300);
-    if (v <= sigma0_sq) continue;
-    const double ll =
-        -0.5 * (s_rest / sigma0_sq + m_rest * log_s0) - 0.5 * m_active * (std::log(v) + 1);
+  auto consider = [&](std::size_t k) {
+    const double ll = likelihood(k);
     if (ll > best) {
       best = ll;
       best_k = k;
     }
+  };
+  // Every block-th candidate, then every sample within a block of the best (the likelihood is
+  // smooth on that scale; a logarithm per candidate is most of the cost).
+  for (std::size_t k = 2; k + 2 <= n; k += block) consider(k);
+  if (best_k != no_change_point && block > 1) {
+    const std::size_t centre = best_k;
+    const std::size_t lo = std::max<std::size_t>(2, centre > block ? centre - block + 1 : 0);
+    for (std::size_t k = lo; k + 2 <= n && k < centre + block; ++k) consider(k);
   }
   if (best_k != no_change_point && (best_k == 2 || best_k + 2 == n)) at_bound = true;
   return best_k;

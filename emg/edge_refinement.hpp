@@ -25,19 +25,10 @@ namespace scincus::emg {
 // true change point likely lies outside x). none: no candidate has active variance above
 // sigma0_sq (then at_bound is false).
 inline constexpr std::size_t no_change_point = std::size_t(-1);
+// block: candidates every `block` samples first, then each sample within a block of the best.
 std::size_t variance_change_point(std::span<const double> x, double sigma0_sq, bool rest_first,
-                                  bool& at_bound);
+                                  bool& at_bound, std::size_t block = 1);
 
-// Where a rise begins. A burst's amplitude does not jump: motor units are recruited over
-// milliseconds, so the step model above lands inside the rise, where the burst's power has come
-// to dominate the rest's (on a 10 ms linear rise at 10 dB, 4–5 ms after its start), and the causal
-// pass adds its own delay. Given the step estimate step_k, this fits the input's variance as the
-// rest's, then sigma0² + A²·(t/L)² (an amplitude growing linearly from zero over L samples, the
-// simplest rise), then the active variance (A² from the step's active side), seen through the pass
-// (that power profile convolved with power_response, the pass's normalized |h|²: exact for a white
-// input), and returns the start k of the input's rise maximizing the likelihood over
-// the lengths below and k up to step_k. rest_first as above (an
-// offset's fall is the same fit read backwards).
 // The rise lengths fitted (0 = a step). A longer limit lets the start of a long rise, whose first
 // part lies under the noise and leaves the likelihood flat, wander early; rises of 12 ms and
 // shorter cover the 2–10 ms of both test generators. Coarser steps where a millisecond matters
@@ -47,8 +38,8 @@ inline constexpr double rise_lengths_ms[] = {0, 1, 2, 3, 4, 6, 8, 10, 12};
 // the best (the cost of the search then hardly grows with the sampling rate).
 inline constexpr double rise_block_ms = 0.5;
 
-// What the fit needs for one pass and sampling rate, computed once per channel: per rise length,
-// the output's expected power profile (0 → 1) per sample and per block.
+// What the rise fit needs for one pass and sampling rate, computed once per analysis: per rise
+// length, the output's expected power profile (0 → 1) per sample and per block.
 struct RiseModel {
   std::size_t block = 1;
   std::vector<std::size_t> rises;
@@ -56,12 +47,24 @@ struct RiseModel {
 };
 RiseModel make_rise_model(const Sos& sos, double fs_hz);
 
+// Where a rise begins. A burst's amplitude does not jump: motor units are recruited over
+// milliseconds, so the step model above lands inside the rise, where the burst's power has come
+// to dominate the rest's (on 8–10 ms linear rises at 10 dB, 4–6 ms after their start), and the
+// causal pass adds its own delay. Given the step estimate step_k, this fits the input's variance
+// as the rest's, then sigma0² + A²·(t/L)² (an amplitude growing linearly from zero over L samples,
+// the simplest rise), then the active variance (A² from the step's active side), seen through
+// the pass (that power profile convolved with power_response, the pass's normalized |h|²: exact
+// for a white input), and returns the start k of the input's rise maximizing the likelihood over
+// the lengths above and k up to step_k. rest_first as above (an offset's fall is the same fit
+// read backwards).
 std::size_t ramp_start(std::span<const double> x, double sigma0_sq, bool rest_first,
                        std::size_t step_k, const RiseModel& model);
 
 // The causal pass's |h|², normalized to sum 1, cut where it has delivered `fraction` of its energy
-// (for the default 20–450 Hz band-pass, half by 0.5 ms and 99 % by ~2 ms, at any rate).
-std::vector<double> power_response(const Sos& sos, double fraction = 0.99);
+// (for the default 20–450 Hz band-pass, half within 0.5 ms, 95 % within ≈ 4.7 ms, 99 % within
+// ≈ 10 ms). The last 5 % is the 20 Hz high-pass's slow tail: modelling it moved no median onset
+// error of the test generators by more than 0.06 ms and doubles the rise fit's profiles.
+std::vector<double> power_response(const Sos& sos, double fraction = 0.95);
 
 // The causal (forward) or anti-causal (backward) pass of sos over conditioned[lo, hi), written
 // to out (hi − lo samples). It starts `lead` samples outside the stretch (before lo causally,

@@ -44,6 +44,22 @@ TEST(VarianceChangePoint, UnbiasedOnAWeakStep) {
   EXPECT_LE(at_bound, 4);
 }
 
+// The blocked search (every 5th candidate, then each sample within 5 of the best) finds the
+// exhaustive search's maximum on nearly every record: the likelihood is smooth on that scale.
+TEST(VarianceChangePoint, BlockedSearchFindsTheExhaustiveMaximum) {
+  std::mt19937_64 engine(8);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  int same = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<double> x(400);
+    for (std::size_t i = 0; i < x.size(); ++i) x[i] = gauss(engine) * (i < 200 ? 1.0 : 2.5);
+    bool bound_1 = false, bound_5 = false;
+    same += variance_change_point(x, 1.0, true, bound_1) ==
+            variance_change_point(x, 1.0, true, bound_5, 5);
+  }
+  EXPECT_GE(same, 190);
+}
+
 // The same step mirrored (an offset): the last active sample is found, not one past the rest.
 TEST(VarianceChangePoint, OffsetIsTheMirrorImage) {
   std::mt19937_64 engine(4);

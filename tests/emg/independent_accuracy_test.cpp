@@ -89,7 +89,7 @@ void expect_gaps_hold(const EmgAnalysis& analysis, double min_gap_s) {
 // Criteria (the issue's): ≤ 2 ms median onset error at 10 dB and ≤ 8 ms at 3 dB, ≤ 2 % missed,
 // ≤ 1 false burst per 100 true ones, and at least as good as the reference on the same arrays.
 // The truth onset is the first sample of each 2–5 ms raised-cosine rise; refinement fits a rise
-// on the causal band-pass (emg/edge_refinement.hpp), 1.6–1.8 ms at 10 dB. Before, the step model
+// on the causal band-pass (emg/edge_refinement.hpp), 1.6–1.7 ms at 10 dB. Before, the step model
 // on the zero-phase signal reached 2.3–2.4 ms, a late bias in the rise (+2.3 ms once the filter's
 // precursor no longer pulled onsets early). Defaults throughout (mains auto): the hum is found and
 // removed per channel. 4 kHz, 30 s, 8 channels at 50 Hz and 4 at 60 Hz.

@@ -135,6 +135,8 @@ TEST(RampedEmg, StepOnsetsAreUnbiased) {
   const auto found = signed_errors(record, analyze_emg(record.recording, BurstOptions{}).bursts());
   ASSERT_GT(found.errors_s.size(), 300u);
   EXPECT_LE(std::abs(median(found.errors_s)), 0.25e-3);
+  std::printf("[ ramped steps, 30 dB ] %zu bursts: signed median onset error %.2f ms\n",
+              found.errors_s.size(), median(found.errors_s) * 1e3);
 }
 
 // The rise fit at 10 dB: short rises (under 2 ms) end within half a millisecond of their truth;
@@ -148,10 +150,11 @@ TEST(RampedEmg, OnsetErrorBySplitRise) {
   const auto found = signed_errors(record, analyze_emg(record.recording, BurstOptions{}).bursts());
   std::vector<double> short_rises, long_rises;
   for (std::size_t i = 0; i < found.errors_s.size(); ++i) {
-    (found.rises_s[i] < 0.002 ? short_rises : long_rises).push_back(found.errors_s[i]);
+    if (found.rises_s[i] < 0.002) short_rises.push_back(found.errors_s[i]);
     if (found.rises_s[i] >= 0.008) long_rises.push_back(found.errors_s[i]);
   }
   ASSERT_GT(short_rises.size(), 40u);
+  ASSERT_GT(long_rises.size(), 40u);
   EXPECT_LE(std::abs(median(short_rises)), 0.5e-3);
   EXPECT_LE(median(long_rises), 3e-3);
 }
