@@ -151,7 +151,7 @@ double true_speed_ratio(const CoherentTrial& trial) {
 }
 
 // min_cycles: of the 13 bursts each electrode gets after the quiet start, how many must be matched
-// (at 3 dB the detector misses the weakest few: 5 of 130 here).
+// (at 3 dB the detector misses the weakest few: 6 of 130 here).
 void check(Family family, double snr_db, double lag_tolerance, int min_cycles, unsigned seed) {
   testing::TempDir dir;
   const CoherentTrial trial = write_trial(dir / "trial.h5", family, snr_db, seed);
