@@ -32,7 +32,7 @@ struct TrackArguments {
   double fps = 0.0;
   double px_per_mm = 0.0;
   std::string method = "model";
-  std::string marker_profile = "gaussian";
+  std::string marker_profile = "auto";
   std::string out;
   std::string csv;
   std::string seed_csv;
@@ -77,7 +77,7 @@ TrackSummary track_from_video(TrackArguments& args) {
     throw core::InputError("", "--method", args.method, "centroid, gaussian or model");
   }
   if (!tracking::parse(args.marker_profile, args.options.detection.marker_profile)) {
-    throw core::InputError("", "--marker-profile", args.marker_profile, "gaussian or disc");
+    throw core::InputError("", "--marker-profile", args.marker_profile, "auto, gaussian or disc");
   }
   if (!args.seed_csv.empty()) {
     // Seeds: frame 0 of a TRACKS.csv (e.g. a digitizer's points via `track --import ... --csv`).
@@ -214,8 +214,10 @@ void add_track_command(CLI::App& app) {
       ->add_option("--method", args->method, "Sub-pixel localization: model, centroid or gaussian")
       ->capture_default_str();
   command
-      ->add_option("--marker-profile", args->marker_profile,
-                   "Spot the model method fits: gaussian or disc (a sharp opaque bead)")
+      ->add_option(
+          "--marker-profile", args->marker_profile,
+          "Spot the model method fits: auto (a disc with its edge blur fitted to the first "
+          "frames), gaussian or disc (a sharp opaque bead)")
       ->capture_default_str();
   command->add_option("--out", args->out, "Trial file to write or add /tracking to");
   command->add_option("--csv", args->csv, "TRACKS.csv: frame,marker,x_px,y_px,quality");

@@ -91,7 +91,15 @@ std::string_view to_string(LocalizationMethod method) {
 }
 
 std::string_view to_string(MarkerProfile profile) {
-  return profile == MarkerProfile::disc ? "disc" : "gaussian";
+  switch (profile) {
+    case MarkerProfile::disc:
+      return "disc";
+    case MarkerProfile::adaptive:
+      return "auto";
+    case MarkerProfile::gaussian:
+      break;
+  }
+  return "gaussian";
 }
 
 bool parse(std::string_view text, MarkerProfile& profile) {
@@ -99,6 +107,8 @@ bool parse(std::string_view text, MarkerProfile& profile) {
     profile = MarkerProfile::gaussian;
   } else if (text == "disc") {
     profile = MarkerProfile::disc;
+  } else if (text == "auto") {
+    profile = MarkerProfile::adaptive;
   } else {
     return false;
   }
@@ -183,27 +193,47 @@ cv::Mat pooled_buffer(cv::Size size) {
   return pool.back();
 }
 
-// Per-pixel noise SD of the contrast 1 − I / B: the 4-neighbour Laplacian residual
-// I − mean(neighbours) of white noise has variance 1.25 σ², so σ = 1.4826 MAD / √1.25, over a
-// sparse grid of pixels inside the field (structure larger than a pixel barely enters it).
-double pixel_noise(const cv::Mat& frame, const cv::Mat& background, const cv::Mat& usable) {
-  const cv::Mat f = as_float(frame);
-  const double sx = double(background.cols) / frame.cols, sy = double(background.rows) / frame.rows;
-  const int step = std::max(1, int(std::sqrt(double(frame.total()) / 8192.0)));
-  std::vector<float> values;
+template <class Pixel>
+void laplacian_residuals(const cv::Mat& f, const cv::Mat& background, const cv::Mat& usable,
+                         std::vector<float>& values) {
+  const double sx = double(background.cols) / f.cols, sy = double(background.rows) / f.rows;
+  const int step = std::max(1, int(std::sqrt(double(f.total()) / 8192.0)));
+  values.reserve(f.total() / std::size_t(step * step) + 16);
   for (int y = 1; y + 1 < f.rows; y += step) {
-    const auto* up = f.ptr<float>(y - 1);
-    const auto* row = f.ptr<float>(y);
-    const auto* down = f.ptr<float>(y + 1);
+    const auto* up = f.ptr<Pixel>(y - 1);
+    const auto* row = f.ptr<Pixel>(y);
+    const auto* down = f.ptr<Pixel>(y + 1);
     const auto* b = background.ptr<float>(std::min(background.rows - 1, int(y * sy)));
     const auto* m = usable.empty() ? nullptr : usable.ptr<unsigned char>(y);
     for (int x = 1 + (y / step) % step; x + 1 < f.cols; x += step) {
       if (m && !m[x]) continue;
       const float level = b[std::min(background.cols - 1, int(x * sx))];
       if (!(level > 0)) continue;
-      const float r = row[x] - 0.25f * (row[x - 1] + row[x + 1] + up[x] + down[x]);
+      const float r = float(row[x]) - 0.25f * (float(row[x - 1]) + float(row[x + 1]) +
+                                               float(up[x]) + float(down[x]));
       values.push_back(std::abs(r / level));
     }
+  }
+}
+
+// Per-pixel noise SD of the contrast 1 − I / B: the 4-neighbour Laplacian residual
+// I − mean(neighbours) of white noise has variance 1.25 σ², so σ = 1.4826 MAD / √1.25, over a
+// sparse grid of pixels inside the field (structure larger than a pixel barely enters it). Read
+// in the frame's own type: converting the whole frame for a sparse grid cost more than the rest.
+double pixel_noise(const cv::Mat& frame, const cv::Mat& background, const cv::Mat& usable) {
+  std::vector<float> values;
+  switch (frame.depth()) {
+    case CV_8U:
+      laplacian_residuals<unsigned char>(frame, background, usable, values);
+      break;
+    case CV_16U:
+      laplacian_residuals<unsigned short>(frame, background, usable, values);
+      break;
+    case CV_32F:
+      laplacian_residuals<float>(frame, background, usable, values);
+      break;
+    default:
+      laplacian_residuals<float>(as_float(frame), background, usable, values);
   }
   if (values.empty()) return 1e-3;
   auto mid = values.begin() + std::ptrdiff_t(values.size() / 2);
@@ -215,30 +245,22 @@ double pixel_noise(const cv::Mat& frame, const cv::Mat& background, const cv::Ma
 
 namespace {
 constexpr double kImagingBlurPx = 0.8;  // the imaging chain's blur SD, as in marker_sigma()
-constexpr double kDiscStep = 1.0 / 16;  // ρ² step of the disc tables, px²
 }  // namespace
+
+double MarkerDetector::profile_reach_px() const {
+  const double h = std::ceil(0.5 * options_.marker_diameter_px + 2 * options_.marker_sigma()) + 1;
+  return std::sqrt(2.0) * h + 1;  // a score window's corner
+}
 
 MarkerDetector::MarkerDetector(const DetectionOptions& options) : options_(options) {
   validate(options_);
   const double d = options_.marker_diameter_px;
-  // The projection of an opaque bead: a disc of radius R blurred by the imaging chain,
-  // p(ρ) ≈ ½ erfc((ρ − R)/(√2 s)) (the edge-spread of a straight edge; R ≫ s), and
-  // ∂p/∂x0 = (u/ρ) φ((ρ − R)/s)/s. Least squares with this template and its derivatives is the
-  // matched estimator of the bead's centre, where the Gaussian of marker_sigma() is not (its
-  // shape differs from a flat-topped disc, which costs efficiency against the Cramér–Rao bound).
-  {
-    const double radius = 0.5 * d, s = kImagingBlurPx;
-    const double reach = radius + 2 * options_.marker_sigma() + 3;  // beyond any score window
-    const auto count = std::size_t(reach * reach * 2 / kDiscStep) + 2;
-    disc_value_.resize(count);
-    disc_slope_.resize(count);
-    for (std::size_t k = 0; k < count; ++k) {
-      const double rho = std::sqrt(double(k) * kDiscStep);
-      const double z = (rho - radius) / s;
-      disc_value_[k] = float(0.5 * std::erfc(z / std::sqrt(2.0)));
-      const double density = std::exp(-0.5 * z * z) / (std::sqrt(2 * M_PI) * s);
-      disc_slope_[k] = float(rho > 1e-9 ? density / rho : 0.0);
-    }
+  // disc: the projection of an opaque bead, a disc blurred by the imaging chain (spot_profile.hpp).
+  // Least squares with this template and its derivatives is the matched estimator of the bead's
+  // centre, where the Gaussian of marker_sigma() is not (its shape differs from a flat-topped
+  // disc, which costs efficiency against the Cramér–Rao bound).
+  if (options_.marker_profile == MarkerProfile::disc) {
+    position_profile_.emplace(0.5 * d, kImagingBlurPx, profile_reach_px());
   }
   const double sigma = options_.effective_bandpass_sigma();
   bandpass_kernel_ = gaussian_kernel(sigma);
@@ -265,26 +287,8 @@ namespace {
 }
 }  // namespace
 
-PreparedFrame MarkerDetector::prepare(const cv::Mat& frame, const cv::Mat& usable) const {
-  if (frame.empty() || frame.channels() != 1) bad_frame(frame);
-  if (!usable.empty() && (usable.size() != frame.size() || usable.type() != CV_8U)) {
-    throw core::InputError(
-        "", "field of view", fmt::format("{}x{} mask", usable.cols, usable.rows),
-        fmt::format("a CV_8U mask of the frame's size {}x{}", frame.cols, frame.rows));
-  }
-  PreparedFrame prepared;
-  prepared.image_ = frame;
-  prepared.usable_ = usable;
-  prepared.kernel_ = bandpass_kernel_;
+cv::Mat MarkerDetector::estimate_background(const cv::Mat& level) const {
   const double d = options_.marker_diameter_px;
-
-  // Search level: the frame, or one pyrDown of it.
-  cv::Mat level;
-  if (search_scale_ == 2) {
-    cv::pyrDown(frame, level);
-  } else {
-    level = frame;
-  }
   // Background: pyramid down to background_scale_, a grey closing that fills dark features
   // narrower than the structuring element (the markers but not the soft-tissue body), then further
   // down the pyramid while a level stays finer than the background's SD, and a Gaussian for the
@@ -296,7 +300,7 @@ PreparedFrame MarkerDetector::prepare(const cv::Mat& frame, const cv::Mat& usabl
     scale *= 2;
   }
   cv::Mat background = as_float(small);
-  if (background.data == frame.data) background = background.clone();
+  if (background.data == level.data) background = background.clone();
   const double d_small = d / scale;
   const int k = 2 * int(std::ceil(0.5 * d_small)) + 1;  // odd, wider than the marker
   cv::morphologyEx(background, background, cv::MORPH_CLOSE,
@@ -312,6 +316,67 @@ PreparedFrame MarkerDetector::prepare(const cv::Mat& frame, const cv::Mat& usabl
   }
   const double rest = std::sqrt(std::max(bg_sigma * bg_sigma - variance, 0.0)) / scale;
   if (rest > 0.3) cv::GaussianBlur(background, background, cv::Size(), rest);
+  return background;
+}
+
+namespace {
+void check_frame(const cv::Mat& frame, const cv::Mat& usable) {
+  if (frame.empty() || frame.channels() != 1) bad_frame(frame);
+  if (!usable.empty() && (usable.size() != frame.size() || usable.type() != CV_8U)) {
+    throw core::InputError(
+        "", "field of view", fmt::format("{}x{} mask", usable.cols, usable.rows),
+        fmt::format("a CV_8U mask of the frame's size {}x{}", frame.cols, frame.rows));
+  }
+}
+}  // namespace
+
+PreparedFrame MarkerDetector::prepare_windows(const cv::Mat& frame, const cv::Mat& usable,
+                                              const PreparedFrame& reference) const {
+  check_frame(frame, usable);
+  PreparedFrame prepared;
+  prepared.image_ = frame;
+  prepared.usable_ = usable;
+  prepared.kernel_ = bandpass_kernel_;
+  cv::Mat level;  // as prepare() builds the background from
+  if (search_scale_ == 2) {
+    cv::pyrDown(frame, level);
+  } else {
+    level = frame;
+  }
+  const cv::Mat background = estimate_background(level);
+  prepared.background_ = background;
+  prepared.background_scale_x_ = double(frame.cols) / background.cols;
+  prepared.background_scale_y_ = double(frame.rows) / background.rows;
+  prepared.pixel_noise_ = pixel_noise(frame, background, usable);
+  prepared.median_ = reference.median_;
+  prepared.noise_sd_ = reference.noise_sd_;
+  const int tile = PreparedFrame::kTile;
+  prepared.tiles_x_ = (frame.cols + tile - 1) / tile;
+  prepared.tiles_y_ = (frame.rows + tile - 1) / tile;
+  const std::size_t tiles = std::size_t(prepared.tiles_x_) * std::size_t(prepared.tiles_y_);
+  prepared.contrast_ = pooled_buffer(frame.size());
+  prepared.bandpass_ = pooled_buffer(frame.size());
+  prepared.contrast_done_.assign(tiles, 0);
+  prepared.bandpass_done_.assign(tiles, 0);
+  return prepared;
+}
+
+PreparedFrame MarkerDetector::prepare(const cv::Mat& frame, const cv::Mat& usable) const {
+  check_frame(frame, usable);
+  PreparedFrame prepared;
+  prepared.image_ = frame;
+  prepared.usable_ = usable;
+  prepared.kernel_ = bandpass_kernel_;
+  const double d = options_.marker_diameter_px;
+
+  // Search level: the frame, or one pyrDown of it.
+  cv::Mat level;
+  if (search_scale_ == 2) {
+    cv::pyrDown(frame, level);
+  } else {
+    level = frame;
+  }
+  const cv::Mat background = estimate_background(level);
   prepared.background_ = background;
   prepared.background_scale_x_ = double(frame.cols) / background.cols;
   prepared.background_scale_y_ = double(frame.rows) / background.rows;
@@ -406,6 +471,12 @@ PreparedFrame MarkerDetector::prepare(const cv::Mat& frame, const cv::Mat& usabl
     return a.value != b.value ? a.value > b.value : (a.y != b.y ? a.y < b.y : a.x < b.x);
   });
   return prepared;
+}
+
+bool PreparedFrame::usable(double x_px, double y_px) const {
+  return usable_.empty() ||
+         usable_.at<unsigned char>(std::clamp(int(std::lround(y_px)), 0, rows() - 1),
+                                   std::clamp(int(std::lround(x_px)), 0, cols() - 1)) != 0;
 }
 
 const cv::Mat& PreparedFrame::bandpass(cv::Rect rect) const {
@@ -545,7 +616,7 @@ MarkerScore MarkerDetector::score(const PreparedFrame& frame, double x_px, doubl
 }
 
 MarkerScore MarkerDetector::score_once(const PreparedFrame& frame, double x_px, double y_px,
-                                       Spot spot) const {
+                                       const SpotProfile* profile) const {
   // Least squares of the contrast c on the basis 1, u, v, g, g u / σ², g v / σ² (u, v offsets
   // from (x, y); g the Gaussian spot of SD σ; the last two are ∂g/∂x0 and ∂g/∂y0, so a small
   // offset of the spot costs nothing). Reference for the construction: a matched filter with a
@@ -572,15 +643,11 @@ MarkerScore MarkerDetector::score_once(const PreparedFrame& frame, double x_px, 
       const double u = x - x_px;
       const double rho2 = u * u + v * v;
       double g, slope;  // the spot and its ∂/∂x0 over u
-      if (spot == Spot::gaussian) {
+      if (profile) {
+        profile->at(rho2, g, slope);
+      } else {
         g = std::exp(-rho2 * inv2);
         slope = g * inv_s2;
-      } else {
-        const double at = std::min(rho2 / kDiscStep, double(disc_value_.size() - 2));
-        const auto k = std::size_t(at);
-        const double w = at - double(k);
-        g = (1 - w) * disc_value_[k] + w * disc_value_[k + 1];
-        slope = (1 - w) * disc_slope_[k] + w * disc_slope_[k + 1];
       }
       Eigen::Matrix<double, 6, 1> b;
       b << 1.0, u * scale, v * scale, g, slope * u, slope * v;
@@ -606,6 +673,7 @@ MarkerScore MarkerDetector::score_once(const PreparedFrame& frame, double x_px, 
   const double nu = n - 6;
   const double structure = std::max(0.0, rss_full - (nu + 2 * std::sqrt(2 * nu)) * sd * sd);
   result.amplitude = a;
+  result.residual = rss_full;
   result.likeness = explained / std::max(explained + structure, 1e-300);
   // Standard error of a: σ √[(BᵀB)⁻¹]_aa, from the same factorization.
   const Eigen::Matrix<double, 6, 1> e3 = Eigen::Matrix<double, 6, 1>::Unit(3);
@@ -743,21 +811,30 @@ Detection MarkerDetector::centroid(const PreparedFrame& frame, double x_px, doub
 }
 
 bool MarkerDetector::model_fit(const PreparedFrame& frame, Detection& detection) const {
+  double x = detection.x_px, y = detection.y_px;
+  if (!fit_position(frame, position_profile_ ? &*position_profile_ : nullptr, x, y)) return false;
+  detection.x_px = x;
+  detection.y_px = y;
+  return true;
+}
+
+bool MarkerDetector::fit_position(const PreparedFrame& frame, const SpotProfile* profile,
+                                  double& x_px, double& y_px, double* residual) const {
   // Gauss–Newton on the spot's centre through the linear model's derivative terms: each pass
   // moves by the estimated shift (a linearization, exact at the fixed point, where the
   // derivative terms vanish: the spot centred on the least-squares optimum).
   const double radius = 0.5 * options_.marker_diameter_px;
-  double x = detection.x_px, y = detection.y_px;
+  double x = x_px, y = y_px;
   for (int it = 0; it < options_.max_iterations; ++it) {
-    const MarkerScore s = score_once(
-        frame, x, y, options_.marker_profile == MarkerProfile::disc ? Spot::disc : Spot::gaussian);
+    const MarkerScore s = score_once(frame, x, y, profile);
     if (!(s.likeness > 0)) return false;  // no dark spot here
+    if (residual) *residual = s.residual;
     x += s.shift_x_px, y += s.shift_y_px;
-    if (std::hypot(x - detection.x_px, y - detection.y_px) > radius) return false;  // wandered
+    if (std::hypot(x - x_px, y - y_px) > radius) return false;  // wandered
     if (std::hypot(s.shift_x_px, s.shift_y_px) < options_.tolerance_px) break;
   }
-  detection.x_px = x;
-  detection.y_px = y;
+  x_px = x;
+  y_px = y;
   return true;
 }
 

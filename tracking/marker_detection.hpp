@@ -45,11 +45,14 @@
 //    likeness.
 // 6. Field of view (field_of_view.hpp): candidates outside the usable mask are dropped.
 // Quality in [0, 1]: likeness · (1 − exp(−significance / 10)).
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include <opencv2/core.hpp>
+
+#include "tracking/spot_profile.hpp"
 
 namespace scincus::tracking {
 
@@ -57,11 +60,15 @@ enum class LocalizationMethod { centroid, gaussian, model };
 std::string_view to_string(LocalizationMethod method);
 bool parse(std::string_view text, LocalizationMethod& method);
 
-// The spot the marker model's position iterations fit (method model): a Gaussian of the marker's
-// spread, or the disc of an opaque bead blurred by the imaging chain's 0.8 px (the matched
-// template where the image is a sharp disc; docs/tracking.md compares the two).
-enum class MarkerProfile { gaussian, disc };
-std::string_view to_string(MarkerProfile profile);
+// The spot the marker model's position iterations fit (method model; docs/tracking.md compares
+// them): a Gaussian of the marker's spread; the disc of an opaque bead blurred by the imaging
+// chain's 0.8 px (the matched template where the image is a sharp disc); or auto (default): that
+// disc with its edge blur estimated from the frames (adapt_profile(): a pooled least-squares fit
+// over the first confident detections): a sharp disc on sharp beads; on beads so blurred that the
+// disc has lost its flat top (fitted blur > 0.35 radii, as an image intensifier's small beads),
+// the Gaussian, which the real videos favour. Until it has been estimated, auto fits the Gaussian.
+enum class MarkerProfile { gaussian, disc, adaptive };
+std::string_view to_string(MarkerProfile profile);  // adaptive: "auto"
 bool parse(std::string_view text, MarkerProfile& profile);
 
 struct DetectionOptions {
@@ -76,7 +83,7 @@ struct DetectionOptions {
   double min_likeness = 0.5;         // marker model: weakest likeness of a detection (0-1)
   double min_significance = 3.0;     // marker model: weakest spot amplitude, standard errors
   LocalizationMethod method = LocalizationMethod::model;
-  MarkerProfile marker_profile = MarkerProfile::gaussian;
+  MarkerProfile marker_profile = MarkerProfile::adaptive;
 
   template <class V>
   void visit(V& v) {
@@ -91,7 +98,7 @@ struct DetectionOptions {
     v("min_likeness", min_likeness, "weakest marker likeness of a detection (0-1)");
     v("min_significance", min_significance, "weakest spot amplitude, standard errors");
     v("method", method, "sub-pixel localization: centroid, gaussian or model");
-    v("marker_profile", marker_profile, "spot the model method fits: gaussian or disc");
+    v("marker_profile", marker_profile, "spot the model method fits: auto, gaussian or disc");
   }
   double effective_bandpass_sigma() const;
   double effective_background_sigma() const;
@@ -117,6 +124,7 @@ struct MarkerScore {
   double significance = 0.0;
   double amplitude = 0.0;                 // spot depth in contrast units (positive: dark)
   double shift_x_px = 0, shift_y_px = 0;  // spot centre relative to the position scored
+  double residual = 0.0;                  // residual sum of squares of the fit, contrast²
 };
 
 // A frame after normalization and band-pass, kept so that a tracker can localize at predicted
@@ -130,6 +138,8 @@ class PreparedFrame {
   double noise_sd() const { return noise_sd_; }        // of the band-pass
   double pixel_noise() const { return pixel_noise_; }  // of the contrast, per pixel
   std::size_t candidates() const { return peaks_.size(); }
+  // Inside the field of view mask at the pixel nearest (x, y) (true without a mask).
+  bool usable(double x_px, double y_px) const;
   // The band-pass (CV_32F, median removed) and the contrast (CV_32F, 1 − I / background), valid
   // inside `rect` (clipped to the frame) after the call.
   const cv::Mat& bandpass(cv::Rect rect) const;
@@ -167,6 +177,13 @@ class MarkerDetector {
   // CV_8U, CV_16U or CV_32F, one channel. Finds the candidates (step 3); with `usable` (CV_8U,
   // the frame's size, e.g. FieldOfView::usable), only where it is non-zero.
   PreparedFrame prepare(const cv::Mat& frame, const cv::Mat& usable = {}) const;
+  // For tracking near known positions (search_near, localize, score): the normalization only,
+  // no candidate search (candidates() is 0, detect() finds nothing), the contrast and band-pass
+  // filled lazily where they are read. The band-pass median and noise SD are taken from
+  // `reference`, a recent frame of the same recording prepared in full (they follow the dose and
+  // gain, which change slowly), so thresholds in noise SDs mean what they do there.
+  PreparedFrame prepare_windows(const cv::Mat& frame, const cv::Mat& usable,
+                                const PreparedFrame& reference) const;
   // Candidates strongest first, at most max_count (0 = all), each localized.
   std::vector<Detection> detect(const PreparedFrame& frame, int max_count = 0) const;
   std::vector<Detection> detect(const cv::Mat& frame, int max_count = 0) const {
@@ -182,19 +199,40 @@ class MarkerDetector {
   std::vector<Detection> search_near(const PreparedFrame& frame, double x_px, double y_px,
                                      double radius_px, double min_snr, int max_count = 3) const;
 
+  // marker_profile auto: adds the confident ones of `detections` (found in `frame`) to the
+  // evidence on the edge blur and, once there are enough, fixes the profile to the disc with the
+  // best-fitting blur; true when the profile is then fixed. Call it on the first frames until
+  // needs_profile() is false (the positions found before that used the Gaussian).
+  bool adapt_profile(const PreparedFrame& frame, const std::vector<Detection>& detections);
+  bool needs_profile() const {
+    return options_.marker_profile == MarkerProfile::adaptive && !profile_fixed_;
+  }
+  // The edge blur SD of the disc fitted, px (0: the Gaussian spot).
+  double edge_blur_px() const {
+    return position_profile_ ? position_profile_->edge_sigma_px() : 0.0;
+  }
+  double fitted_edge_blur_px() const { return fitted_edge_blur_px_; }  // auto: the estimate
+
  private:
   Detection centroid(const PreparedFrame& frame, double x_px, double y_px) const;
   void gaussian_fit(const PreparedFrame& frame, Detection& detection) const;
   bool model_fit(const PreparedFrame& frame, Detection& detection) const;  // false: kept
-  // spot: the Gaussian of marker_sigma() (scoring: how marker-like) or the blurred disc (the
-  // model's position iterations: the matched template of an opaque bead, see disc_profile_).
-  enum class Spot { gaussian, disc };
+  // profile: the spot fitted; none: the Gaussian of marker_sigma() (scoring: how marker-like).
   MarkerScore score_once(const PreparedFrame& frame, double x_px, double y_px,
-                         Spot spot = Spot::gaussian) const;
+                         const SpotProfile* profile = nullptr) const;
+  // The position iterations of model_fit with the given spot.
+  bool fit_position(const PreparedFrame& frame, const SpotProfile* profile, double& x_px,
+                    double& y_px, double* residual = nullptr) const;
+  double profile_reach_px() const;  // the farthest a score window reaches, px
+  // The flat-field background (step 1) from the search level (the frame or its pyrDown).
+  cv::Mat estimate_background(const cv::Mat& level) const;
 
   DetectionOptions options_;
-  // The blurred disc against ρ² (step kDiscStep px²): value, and its ∂/∂x0 divided by u.
-  std::vector<float> disc_value_, disc_slope_;
+  std::optional<SpotProfile> position_profile_;  // the model's position spot (none: Gaussian)
+  std::vector<double> blur_evidence_;            // auto: residual per trial edge blur, summed
+  int blur_detections_ = 0;                      // auto: detections in blur_evidence_
+  bool profile_fixed_ = false;                   // auto: estimated (the Gaussian, if too wide)
+  double fitted_edge_blur_px_ = 0.0;
   cv::Mat bandpass_kernel_;  // full resolution
   cv::Mat search_kernel_;    // at the search scale (after the pyrDown, if any)
   cv::Mat surround_kernel_;  // the candidate image's surround, 3 band-pass σ, search scale

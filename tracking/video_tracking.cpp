@@ -128,7 +128,7 @@ std::optional<std::string> missing_report(const PixelTracks& tracks, int request
 // Seeded tracking (see the header): every track searches near its prediction.
 VideoTrackingResult track_seeded(VideoReader& reader, const VideoTrackingOptions& options,
                                  const std::function<void(int)>& progress) {
-  const MarkerDetector detector(options.detection);
+  MarkerDetector detector(options.detection);
   VideoTrackingResult result;
   result.width = reader.width();
   result.height = reader.height();
@@ -155,12 +155,25 @@ VideoTrackingResult track_seeded(VideoReader& reader, const VideoTrackingOptions
     std::vector<Detection> candidates;
     std::vector<std::optional<Detection>> row(static_cast<std::size_t>(markers));
     if (!linker) {
+      auto search_seeds = [&] {
+        for (int i = 0; i < markers; ++i) {
+          const auto& seed = options.seeds_px[std::size_t(i)];
+          const auto near =
+              detector.search_near(prepared, seed.x(), seed.y(), gate, options.seed_min_snr, 1);
+          row[std::size_t(i)] = near.empty() ? std::nullopt : std::optional(near.front());
+        }
+      };
+      search_seeds();
+      if (detector.needs_profile()) {
+        // marker_profile auto: the spot's edge blur from the seeded beads, then again with it.
+        std::vector<Detection> seeded;
+        for (const auto& d : row)
+          if (d) seeded.push_back(*d);
+        if (detector.adapt_profile(prepared, seeded)) search_seeds();
+      }
       std::vector<Eigen::Vector2d> start;
       for (int i = 0; i < markers; ++i) {
         const auto& seed = options.seeds_px[std::size_t(i)];
-        const auto near =
-            detector.search_near(prepared, seed.x(), seed.y(), gate, options.seed_min_snr, 1);
-        if (!near.empty()) row[std::size_t(i)] = near.front();
         start.push_back(row[std::size_t(i)]
                             ? Eigen::Vector2d(row[std::size_t(i)]->x_px, row[std::size_t(i)]->y_px)
                             : seed);
@@ -183,6 +196,7 @@ VideoTrackingResult track_seeded(VideoReader& reader, const VideoTrackingOptions
           if (!duplicate) candidates.push_back(d);
         }
       }
+      if (detector.needs_profile()) detector.adapt_profile(prepared, candidates);
       const auto assigned = linker->link(index, candidates);
       for (int i = 0; i < markers; ++i) {
         const int j = assigned[std::size_t(i)];
@@ -216,10 +230,40 @@ VideoTrackingResult track_seeded(VideoReader& reader, const VideoTrackingOptions
 
 namespace {
 
+// Unseeded tracking after the start: a full-frame detection at least this often (it refreshes
+// the band-pass noise level the windowed frames use), and whenever a window search fails.
+constexpr int kFullSearchEvery = 50;
+
+// One marker-like spot per track near its prediction, within its gate, each a different one, as
+// detect() would accept it (likeness, significance, field of view). False when some track has
+// none: the frame then needs the full detection (a lost marker, a merge, a marker leaving).
+bool search_windows(const MarkerDetector& detector, const Linker& linker,
+                    const PreparedFrame& frame, int index, const VideoTrackingOptions& options,
+                    std::vector<Detection>& candidates) {
+  const DetectionOptions& o = detector.options();
+  const double gate = options.linking.gate_px > 0 ? options.linking.gate_px : o.marker_diameter_px;
+  for (int i = 0; i < linker.tracks(); ++i) {
+    const Eigen::Vector2d p = linker.predict(i, index);
+    const double radius =
+        gate + options.linking.gate_growth_px * std::max(0, index - linker.last_frame(i) - 1);
+    const auto near = detector.search_near(frame, p.x(), p.y(), radius, options.seed_min_snr, 1);
+    if (near.empty()) return false;
+    const Detection& d = near.front();
+    if (d.likeness < o.min_likeness || d.significance < o.min_significance) return false;
+    if (std::hypot(d.x_px - p.x(), d.y_px - p.y()) > radius) return false;
+    if (!frame.usable(d.x_px, d.y_px)) return false;
+    for (const auto& c : candidates) {
+      if (std::hypot(c.x_px - d.x_px, c.y_px - d.y_px) < 0.5 * o.marker_diameter_px) return false;
+    }
+    candidates.push_back(d);
+  }
+  return true;
+}
+
 // Unseeded tracking: the markers are found (see the header).
 VideoTrackingResult track_found(VideoReader& reader, const VideoTrackingOptions& options,
                                 const std::function<void(int)>& progress) {
-  const MarkerDetector detector(options.detection);
+  MarkerDetector detector(options.detection);
   VideoTrackingResult result;
   result.width = reader.width();
   result.height = reader.height();
@@ -234,6 +278,10 @@ VideoTrackingResult track_found(VideoReader& reader, const VideoTrackingOptions&
   std::vector<std::vector<Detection>> rows;     // per frame from `start`, one entry per track
   std::vector<std::vector<char>> found;         // per frame from `start`, per track
   long unlinked = 0;
+  int fully_linked = 0;  // frames after the start linked from a full-frame detection
+  // The last frame prepared in full: its band-pass noise level serves the windowed frames.
+  std::optional<PreparedFrame> reference;
+  int reference_frame = -1;
 
   auto not_found = [&](std::size_t searched) {
     std::size_t most = 0;
@@ -260,7 +308,8 @@ VideoTrackingResult track_found(VideoReader& reader, const VideoTrackingOptions&
     rows.push_back(row);
     found.emplace_back(std::size_t(markers), char(1));
   };
-  auto link = [&](int frame, const std::vector<Detection>& detections) {
+  // full: detections from the whole frame (counted in unlinked), not only near each track.
+  auto link = [&](int frame, const std::vector<Detection>& detections, bool full = true) {
     const auto a = linker->link(frame, detections);
     std::vector<Detection> row(static_cast<std::size_t>(markers));
     std::vector<char> present(std::size_t(markers), 0);
@@ -272,7 +321,7 @@ VideoTrackingResult track_found(VideoReader& reader, const VideoTrackingOptions&
       present[std::size_t(i)] = 1;
       ++claimed;
     }
-    unlinked += long(detections.size()) - claimed;
+    if (full) unlinked += long(detections.size()) - claimed, ++fully_linked;
     rows.push_back(std::move(row));
     found.push_back(std::move(present));
   };
@@ -300,12 +349,30 @@ VideoTrackingResult track_found(VideoReader& reader, const VideoTrackingOptions&
   for (; reader.read(frame); ++index) {
     if (progress) progress(index);
     if (index == 0) result.field = make_field(frame, options);
-    const PreparedFrame prepared = detector.prepare(frame, result.field.usable);
+    if (start >= 0 && index - reference_frame < kFullSearchEvery) {
+      const PreparedFrame windows =
+          detector.prepare_windows(frame, result.field.usable, *reference);
+      std::vector<Detection> candidates;
+      if (search_windows(detector, *linker, windows, index, options, candidates)) {
+        link(index, candidates, false);
+        continue;
+      }
+    }
+    const PreparedFrame& prepared = reference.emplace(detector.prepare(frame, result.field.usable));
+    reference_frame = index;
+    // marker_profile auto: the spot's edge blur from this frame's detections, then again with it.
+    auto detect = [&](int max_count) {
+      std::vector<Detection> detections = detector.detect(prepared, max_count);
+      if (detector.needs_profile() && detector.adapt_profile(prepared, detections)) {
+        detections = detector.detect(prepared, max_count);
+      }
+      return detections;
+    };
     if (start >= 0) {
-      link(index, detector.detect(prepared, 4 * markers + 16));
+      link(index, detect(4 * markers + 16));
       continue;
     }
-    pending.push_back(detector.detect(prepared, markers > 0 ? 4 * markers + 16 : 0));
+    pending.push_back(detect(markers > 0 ? 4 * markers + 16 : 0));
     const int searched = int(pending.size());
     if (markers > 0) {
       if (int(pending.back().size()) >= markers) {
@@ -378,7 +445,9 @@ VideoTrackingResult track_found(VideoReader& reader, const VideoTrackingOptions&
   result.detected_fraction = double(present) / (double(frames) * result.markers_requested);
   result.identity_breaks = linker->identity_breaks();
   result.gaps_closed = linker->gaps_closed();
-  result.unlinked_per_frame = double(unlinked) / std::max(1, frames - start);
+  // Over the frames detected in full and the start (windowed frames offer each track only its own
+  // candidate, so none is left over there).
+  result.unlinked_per_frame = double(unlinked) / (fully_linked + 1);
   result.snout_known = order_snout_to_tail(result.tracks);
   result.missing_report = missing_report(result.tracks, result.markers_requested, source);
   if (!result.snout_known) {

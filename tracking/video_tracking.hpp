@@ -10,6 +10,13 @@
 // strongest detections, in chain order. Frames before it are missing. At the end, the columns are
 // flipped if the motion shows the snout at the other end.
 //
+// After the start, each track searches near its prediction (MarkerDetector::search_near within
+// its gate, in a frame prepared without the full-frame candidate search: prepare_windows) and
+// takes the strongest marker-like spot there (the likeness and significance detect() demands).
+// A frame where some track finds none of its own (a lost marker, two merging, one leaving the
+// field) is detected in full and linked from that, as is every 50th frame; unlinked_per_frame
+// counts over those frames.
+//
 // Field of view (field_of_view.hpp): found on the first frame (or the user's mask or polygon);
 // markers are searched only inside it.
 //
@@ -75,7 +82,7 @@ struct VideoTrackingResult {
   double detected_fraction = 0.0;   // present entries over frames × markers
   int identity_breaks = 0;          // re-acquisitions after a gap longer than max_gap_frames
   int gaps_closed = 0;              // shorter gaps bridged
-  double unlinked_per_frame = 0.0;  // detections no track claimed, mean per frame
+  double unlinked_per_frame = 0.0;  // detections no track claimed, mean per fully searched frame
   bool snout_known = false;   // false: the motion was too small to tell the snout end, or seeded
   int markers_requested = 0;  // --markers (0: as many as found)
   FieldOfView field;          // where markers were searched for

@@ -1,7 +1,7 @@
 // Localization accuracy against the Cramér–Rao lower bound, detection + localization throughput,
 // and the accuracy-versus-time table per method and band-pass size (docs/tracking.md, tracking-A).
 //
-//   bench_tracking_localization [--quick]
+//   bench_tracking_localization [--quick | --tracking]   (--tracking: the reference trial alone)
 //
 // The bound is computed here for the renderer's own model (tracking/xray_renderer.hpp): a disc of
 // radius R blurred by σ and averaged over the pixel (marker_profile), depth c on a flat level L,
@@ -13,7 +13,6 @@
 #include <cmath>
 #include <cstring>
 #include <ctime>
-#include <filesystem>
 #include <random>
 #include <string>
 #include <vector>
@@ -21,7 +20,6 @@
 #include <fmt/format.h>
 #include <Eigen/Dense>
 #include <opencv2/core.hpp>
-#include <opencv2/videoio.hpp>
 
 #include "tests/tracking/textured_frames.hpp"
 #include "tracking/marker_detection.hpp"
@@ -33,18 +31,30 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-// The localizers compared: each method, and the model with the disc profile.
+// The localizers compared: each method, and the model with each spot profile.
 struct Variant {
   const char* name;
   LocalizationMethod method;
   MarkerProfile profile;
 };
 constexpr Variant kVariants[] = {
-    {"model", LocalizationMethod::model, MarkerProfile::gaussian},
+    {"model, auto profile (default)", LocalizationMethod::model, MarkerProfile::adaptive},
+    {"model, gaussian profile", LocalizationMethod::model, MarkerProfile::gaussian},
     {"model, disc profile", LocalizationMethod::model, MarkerProfile::disc},
     {"centroid", LocalizationMethod::centroid, MarkerProfile::gaussian},
     {"gaussian", LocalizationMethod::gaussian, MarkerProfile::gaussian},
 };
+
+// marker_profile auto: the edge blur from the detections of the first frames, as the tracker
+// fits it (frames apart from those measured).
+template <class Render>
+void adapt(MarkerDetector& detector, Render&& render) {
+  for (int k = 0; k < 10 && detector.needs_profile(); ++k) {
+    const cv::Mat frame = render(k);
+    const PreparedFrame prepared = detector.prepare(frame);
+    detector.adapt_profile(prepared, detector.detect(prepared));
+  }
+}
 
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
@@ -111,12 +121,16 @@ XrayScene grid_scene(int size, std::mt19937& rng) {
 
 struct Accuracy {
   double rms = 0, found = 0, false_per_frame = 0, us_per_marker = 0, crlb = 0;
+  double edge_blur_px = 0;  // the model's fitted disc blur (0: Gaussian spot)
 };
 
 Accuracy measure(double cnr, DetectionOptions options, int frames) {
   const XraySynthOptions o = flat_options(cnr);
   const XrayImager imager(o);
-  const MarkerDetector detector(options);
+  MarkerDetector detector(options);
+  std::mt19937 calibration_rng(5);
+  adapt(detector,
+        [&](int k) { return imager.render(grid_scene(o.width, calibration_rng), 1000 + k); });
   std::mt19937 rng(17);
   double sum2 = 0, crlb2 = 0, seconds = 0;
   long matched = 0, total = 0, extra = 0, localized = 0;
@@ -155,6 +169,7 @@ Accuracy measure(double cnr, DetectionOptions options, int frames) {
   a.found = double(matched) / double(total);
   a.false_per_frame = double(extra) / frames;
   a.us_per_marker = 1e6 * seconds / double(localized);
+  a.edge_blur_px = detector.fitted_edge_blur_px();
   return a;
 }
 
@@ -177,7 +192,8 @@ void throughput(int frames) {
     DetectionOptions options;
     options.method = variant.method;
     options.marker_profile = variant.profile;
-    const MarkerDetector detector(options);
+    MarkerDetector detector(options);
+    adapt(detector, [&](int k) { return images[std::size_t(k)]; });
     double prepare_s = 0, detect_s = 0;
     std::size_t found = 0;
     for (int k = 0; k < frames; ++k) {
@@ -210,23 +226,42 @@ void reference_trial() {
       "\n### Reference trial (500 frames, 512×512, 10 markers, CNR 5): identity and accuracy\n\n");
   fmt::print("render (no encoding): {:.2f} s\n\n", render_s);
   fmt::print(
-      "| method | detected | identity swaps (frames) | breaks | RMS px | track CPU s (incl. "
-      "decoding) "
-      "|\n|---|---|---|---|---|---|\n");
+      "Detection + localization + linking during tracking: track_video's CPU time on the frames "
+      "in memory less that of reading them alone, per frame; after the first frame each track "
+      "searches near its prediction, the full-frame detection only where that fails and every "
+      "50th frame.\n\n");
+  fmt::print(
+      "| method | detected | identity swaps (frames) | breaks | RMS px | track CPU s | reading "
+      "CPU s | tracking ms/frame | tracking frames/s "
+      "|\n|---|---|---|---|---|---|---|---|---|\n");
   for (const Variant& variant : kVariants) {
     VideoTrackingOptions options;
     options.markers = o.markers;
     options.detection.method = variant.method;
     options.detection.marker_profile = variant.profile;
-    // track_video needs a VideoReader; write the frames to a lossless AVI in the temp folder.
-    static std::string path;
-    if (path.empty()) {
-      path = (std::filesystem::temp_directory_path() / "scincus-bench-reference.avi").string();
-      cv::VideoWriter writer(path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('F', 'F', 'V', '1'),
-                             o.fps, cv::Size(o.width, o.height), false);
-      for (const auto& image : images) writer.write(image);
+    // From memory (a FrameStack), so that no decoding enters the times; reading the stack
+    // alone (the conversion to float the tracker reads) is timed and taken off.
+    static std::vector<unsigned char> stack_data;
+    static double read_s = -1;
+    FrameStack stack;
+    stack.frames = o.frames, stack.height = o.height, stack.width = o.width;
+    if (read_s < 0) {
+      for (const auto& image : images)
+        stack_data.insert(stack_data.end(), image.datastart, image.dataend);
+      stack.data = stack_data.data();
+      double best = 1e9;
+      for (int pass = 0; pass < 3; ++pass) {  // the least of three: the machine is shared
+        VideoReader alone(stack);
+        cv::Mat frame;
+        const double t0 = cpu_seconds();
+        while (alone.read(frame)) {
+        }
+        best = std::min(best, cpu_seconds() - t0);
+      }
+      read_s = best;
     }
-    VideoReader reader(path);
+    stack.data = stack_data.data();
+    VideoReader reader(stack);
     const double t0 = cpu_seconds();
     const VideoTrackingResult result = track_video(reader, options);
     const double track_s = cpu_seconds() - t0;
@@ -251,9 +286,11 @@ void reference_trial() {
       }
       swaps += swapped;
     }
-    fmt::print("| {} | {:.4f} | {} | {} | {:.3f} | {:.2f} |\n", variant.name,
-               result.detected_fraction, swaps, result.identity_breaks,
-               std::sqrt(sum2 / double(std::max(1L, count))), track_s);
+    const double per_frame = (track_s - read_s) / o.frames;
+    fmt::print("| {} | {:.4f} | {} | {} | {:.3f} | {:.2f} | {:.2f} | {:.3f} | {:.0f} |\n",
+               variant.name, result.detected_fraction, swaps, result.identity_breaks,
+               std::sqrt(sum2 / double(std::max(1L, count))), track_s, read_s, 1e3 * per_frame,
+               1.0 / per_frame);
   }
 }
 
@@ -307,7 +344,8 @@ void textured(int frames) {
       DetectionOptions options;
       options.method = variant.method;
       options.marker_profile = variant.profile;
-      const MarkerDetector detector(options);
+      MarkerDetector detector(options);
+      adapt(detector, [&](int k) { return images[std::size_t(k)].image; });
       report(variant.name, [&](const cv::Mat& image) {
         std::vector<cv::Point2d> found;
         for (const auto& d : detector.detect(image)) found.emplace_back(d.x_px, d.y_px);
@@ -324,6 +362,10 @@ void textured(int frames) {
 int main(int argc, char** argv) {
   const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
   cv::setNumThreads(1);
+  if (argc > 1 && std::strcmp(argv[1], "--tracking") == 0) {  // the reference trial alone
+    reference_trial();
+    return 0;
+  }
   const int frames = quick ? 6 : 60;  // 16 markers per 192² frame
   fmt::print("## tracking-A: localization accuracy vs the Cramér–Rao bound\n\n");
   fmt::print(
@@ -345,7 +387,10 @@ int main(int argc, char** argv) {
         const Accuracy a = measure(cnr, options, frames);
         fmt::print(
             "| {} | {} | {} | {:.2f} | {:.3f} | {:.3f} | {:.2f} | {:.3f} | {:.2f} | {:.2f} |\n",
-            cnr, variant.name,
+            cnr,
+            a.edge_blur_px > 0 && variant.profile == MarkerProfile::adaptive
+                ? fmt::format("{} (fitted edge blur {:.2f} px)", variant.name, a.edge_blur_px)
+                : std::string(variant.name),
             bandpass > 0 ? fmt::format("{:.1f}", bandpass)
                          : fmt::format("{:.2f} (default)", options.effective_bandpass_sigma()),
             options.effective_window_sigma(), a.rms, a.crlb, a.rms / a.crlb, a.found,

@@ -187,7 +187,7 @@ double rms_error(MarkerProfile profile, bool gaussian_blobs) {
   std::uniform_real_distribution<double> offset(-0.5, 0.5);
   DetectionOptions o = options_for(6.0);
   o.marker_profile = profile;
-  const MarkerDetector detector(o);
+  MarkerDetector detector(o);
   double sum2 = 0;
   int count = 0;
   for (int frame = 0; frame < 4; ++frame) {
@@ -210,7 +210,11 @@ double rms_error(MarkerProfile profile, bool gaussian_blobs) {
         s.markers.push_back(p);
       }
     }
-    for (const auto& d : detector.detect(finish(s, 100 + unsigned(frame)))) {
+    const cv::Mat image = finish(s, 100 + unsigned(frame));
+    const PreparedFrame prepared = detector.prepare(image);
+    // auto: the edge blur fitted to the first frame, which is then localized again with it.
+    if (detector.needs_profile()) detector.adapt_profile(prepared, detector.detect(prepared));
+    for (const auto& d : detector.detect(prepared)) {
       const double e = nearest(s.markers, d.x_px, d.y_px);
       if (e < 2.0) sum2 += e * e, ++count;
     }
@@ -230,6 +234,53 @@ TEST(MarkerModel, EachSpotProfileIsBestOnTheShapeItDescribes) {
               gauss_on_blobs);
   EXPECT_LT(disc_on_discs, 0.95 * gauss_on_discs);
   EXPECT_LT(gauss_on_blobs, disc_on_blobs);
+}
+
+// The adaptive spot (the default, auto) picks the right shape from the data: on sharp discs it
+// fits a disc and is within a few % of the disc profile; on Gaussian blobs it falls back to the
+// Gaussian spot and matches it. The fitted blur of the sharp discs is the drawn 0.7 px plus the
+// pixel's own width (1/12 px² of variance) and 8-bit rounding, so near 0.75 px.
+TEST(MarkerModel, AdaptiveSpotIsAsGoodAsTheBestFixedProfileOnEachShape) {
+  const double auto_on_discs = rms_error(MarkerProfile::adaptive, false);
+  const double disc_on_discs = rms_error(MarkerProfile::disc, false);
+  const double auto_on_blobs = rms_error(MarkerProfile::adaptive, true);
+  const double gauss_on_blobs = rms_error(MarkerProfile::gaussian, true);
+  std::printf(
+      "sharp discs: auto %.3f px, disc %.3f px; gaussian blobs: auto %.3f px, gaussian "
+      "%.3f px\n",
+      auto_on_discs, disc_on_discs, auto_on_blobs, gauss_on_blobs);
+  EXPECT_LT(auto_on_discs, 1.03 * disc_on_discs);
+  EXPECT_LT(auto_on_blobs, 1.03 * gauss_on_blobs);
+}
+
+TEST(MarkerModel, AdaptiveSpotFitsTheEdgeBlurOfSharpDiscs) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> offset(-0.5, 0.5);
+  MarkerDetector detector(options_for(6.0));
+  ASSERT_TRUE(detector.needs_profile());
+  Scene s;
+  s.level = cv::Mat(200, 320, CV_32F, cv::Scalar(150));
+  for (int i = 0; i < 8; ++i) {
+    for (int j = 0; j < 5; ++j)
+      add_disc(s, 30 + 37.0 * i + offset(rng), 30 + 36.0 * j + offset(rng), 6.0, 0.3);
+  }
+  const PreparedFrame prepared = detector.prepare(finish(s, 7));
+  EXPECT_TRUE(detector.adapt_profile(prepared, detector.detect(prepared)));
+  EXPECT_FALSE(detector.needs_profile());
+  EXPECT_NEAR(detector.edge_blur_px(), std::sqrt(0.49 + 1.0 / 12), 0.15);
+}
+
+TEST(MarkerModel, MarkerProfileNamesParseAndPrint) {
+  for (const MarkerProfile p :
+       {MarkerProfile::adaptive, MarkerProfile::gaussian, MarkerProfile::disc}) {
+    MarkerProfile back = MarkerProfile::gaussian;
+    EXPECT_TRUE(parse(to_string(p), back));
+    EXPECT_EQ(back, p);
+  }
+  EXPECT_EQ(to_string(DetectionOptions{}.marker_profile), "auto");
+  MarkerProfile unchanged = MarkerProfile::disc;
+  EXPECT_FALSE(parse("adaptive", unchanged));
+  EXPECT_EQ(unchanged, MarkerProfile::disc);
 }
 
 TEST(MarkerModel, BadOptionsAreRefused) {

@@ -41,21 +41,28 @@ void compare(const TexturedFrameOptions& o, int frames, unsigned seed, const cha
   TexturedRenderer renderer(o, seed);
   DetectionOptions options;
   options.marker_diameter_px = o.diameter_px;
-  const MarkerDetector detector(options);
+  MarkerDetector detector(options);
   Score ours, reference;
   for (int k = 0; k < frames; ++k) {
     const auto frame = renderer.render();
+    const PreparedFrame prepared = detector.prepare(frame.image);
+    std::vector<Detection> detections = detector.detect(prepared);
+    // The default spot (auto) fits its edge blur to the first frame, as the tracker does.
+    if (detector.needs_profile() && detector.adapt_profile(prepared, detections)) {
+      detections = detector.detect(prepared);
+    }
     std::vector<cv::Point2d> found;
-    for (const auto& d : detector.detect(frame.image)) found.emplace_back(d.x_px, d.y_px);
+    for (const auto& d : detections) found.emplace_back(d.x_px, d.y_px);
     add(ours, found, frame.truth_px, 0.5 * o.diameter_px);
     add(reference, scincus::testing::dog_centroid(frame.image, o.diameter_px), frame.truth_px,
         0.5 * o.diameter_px);
   }
   std::printf(
-      "%s: default %s %.3f px RMS, %.2f %% missing, %d extra; DoG+centroid %.3f px, "
-      "%.2f %% missing, %d extra\n",
-      label, std::string(to_string(options.method)).c_str(), ours.rms(), 100 * ours.missing(),
-      ours.extra, reference.rms(), 100 * reference.missing(), reference.extra);
+      "%s: default %s (spot edge blur %.2f px) %.3f px RMS, %.2f %% missing, %d extra; "
+      "DoG+centroid %.3f px, %.2f %% missing, %d extra\n",
+      label, std::string(to_string(options.method)).c_str(), detector.edge_blur_px(), ours.rms(),
+      100 * ours.missing(), ours.extra, reference.rms(), 100 * reference.missing(),
+      reference.extra);
   // At least as accurate as the reference, on the same frames, and missing no more markers.
   EXPECT_LE(ours.rms(), reference.rms()) << label;
   EXPECT_LE(ours.missing(), reference.missing() + 0.005) << label;
