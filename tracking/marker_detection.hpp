@@ -22,9 +22,9 @@
 //    - gaussian: a 2D Gaussian (x0, y0, sigma, depth, level) fitted by Ceres to the normalized
 //      pixels around the centroid (the accurate option);
 //    - model (default): the marker model of step 5 (plane + spot + its derivatives, linear least
-//    squares),
-//      moved by its own shift estimate until the shift is below tolerance_px, from the candidate
-//      (the centroid where it finds no spot or wanders more than a radius).
+//      squares; the spot marker_profile names, see MarkerProfile), moved by its own shift
+//      estimate until the shift is below tolerance_px, from the candidate (the centroid where it
+//      finds no spot or wanders more than a radius).
 //      Its local plane makes it insensitive to a background gradient (a body edge, vignetting,
 //      grain larger than a marker), which biases the centroid of the band-pass.
 //    The full-resolution contrast and band-pass are computed lazily, in 16 × 16 tiles, only where

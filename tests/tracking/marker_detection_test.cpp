@@ -152,6 +152,45 @@ TEST(MarkerDetection, FullSyntheticFrameFindsEveryMarker) {
   }
 }
 
+// A frame prepared for windowed tracking (no candidate search) must localize as the
+// full preparation of the same frame does, at 3 px and at 6 px markers (full- and half-resolution
+// search, so both tile paths). Reference: prepare() + search_near on the same frame.
+TEST(MarkerDetection, WindowedPreparationLocalizesAsTheFullOne) {
+  for (const double diameter : {3.0, 6.0}) {
+    XraySynthOptions o;
+    o.frames = 2;
+    o.width = 256;
+    o.height = 200;
+    o.marker_diameter_px = diameter;
+    const XraySynthesis plan = plan_xray(o);
+    const XrayImager imager(o);
+    const cv::Mat frame = imager.render(plan.scenes[1], 1);
+    DetectionOptions options;
+    options.marker_diameter_px = diameter;
+    const MarkerDetector detector(options);
+    const PreparedFrame full = detector.prepare(frame);
+    const PreparedFrame windows = detector.prepare_windows(frame, {}, full);
+    EXPECT_EQ(windows.candidates(), 0u);
+    EXPECT_DOUBLE_EQ(windows.noise_sd(), full.noise_sd());
+    EXPECT_DOUBLE_EQ(windows.pixel_noise(), full.pixel_noise());
+    int compared = 0;
+    for (const auto& m : plan.scenes[1].markers_px) {
+      const auto a = detector.search_near(full, m.x() + 0.7, m.y() - 0.4, diameter, 3.0, 1);
+      const auto b = detector.search_near(windows, m.x() + 0.7, m.y() - 0.4, diameter, 3.0, 1);
+      ASSERT_EQ(a.size(), b.size());
+      if (a.empty()) continue;
+      // Equal to float rounding (below 4 px the full preparation's contrast comes from a resized
+      // background, the tiles' from the same bilinear interpolation written out).
+      EXPECT_NEAR(a[0].x_px, b[0].x_px, 1e-5);
+      EXPECT_NEAR(a[0].y_px, b[0].y_px, 1e-5);
+      EXPECT_NEAR(a[0].snr, b[0].snr, 1e-4 * std::abs(a[0].snr));
+      EXPECT_LT(std::hypot(b[0].x_px - m.x(), b[0].y_px - m.y()), 1.0);
+      ++compared;
+    }
+    EXPECT_GE(compared, int(plan.scenes[1].markers_px.size()) - 1) << diameter;
+  }
+}
+
 TEST(MarkerDetection, LazyTilesEqualAFullFrameFilter) {
   // The band-pass is computed in tiles where localization reads it; whatever the order of the
   // requests, it must equal one full-frame filter of the full contrast (minus the constant
