@@ -125,6 +125,11 @@ std::optional<std::string> missing_report(const PixelTracks& tracks, int request
   return fmt::format("{}: {}", source, text);
 }
 
+// A full preparation (and, unseeded, detection) at least this often: it refreshes the band-pass
+// noise level the windowed frames use; unseeded tracking also detects in full wherever a window
+// search fails.
+constexpr int kFullSearchEvery = 50;
+
 // Seeded tracking (see the header): every track searches near its prediction.
 VideoTrackingResult track_seeded(VideoReader& reader, const VideoTrackingOptions& options,
                                  const std::function<void(int)>& progress) {
@@ -138,6 +143,8 @@ VideoTrackingResult track_seeded(VideoReader& reader, const VideoTrackingOptions
   std::vector<std::vector<std::optional<Detection>>> rows;
   std::unique_ptr<Linker> linker;
   long present = 0;
+  std::optional<PreparedFrame> reference;  // the last frame prepared in full
+  int reference_frame = -1;
   cv::Mat frame;
   int index = 0;
   for (; reader.read(frame); ++index) {
@@ -151,7 +158,16 @@ VideoTrackingResult track_seeded(VideoReader& reader, const VideoTrackingOptions
       }
     }
     if (index == 0) result.field = make_field(frame, options);
-    const PreparedFrame prepared = detector.prepare(frame);
+    // Only the searches near each track read the frame: the full-frame candidate search runs on
+    // the first frame and every kFullSearchEvery-th (the band-pass noise level the rest use).
+    if (!reference || index - reference_frame >= kFullSearchEvery) {
+      reference.emplace(detector.prepare(frame));
+      reference_frame = index;
+    }
+    const PreparedFrame windowed = index == reference_frame
+                                       ? PreparedFrame{}
+                                       : detector.prepare_windows(frame, {}, *reference);
+    const PreparedFrame& prepared = index == reference_frame ? *reference : windowed;
     std::vector<Detection> candidates;
     std::vector<std::optional<Detection>> row(static_cast<std::size_t>(markers));
     if (!linker) {
@@ -229,10 +245,6 @@ VideoTrackingResult track_seeded(VideoReader& reader, const VideoTrackingOptions
 }  // namespace
 
 namespace {
-
-// Unseeded tracking after the start: a full-frame detection at least this often (it refreshes
-// the band-pass noise level the windowed frames use), and whenever a window search fails.
-constexpr int kFullSearchEvery = 50;
 
 // One marker-like spot per track near its prediction, within its gate, each a different one, as
 // detect() would accept it (likeness, significance, field of view). False when some track has

@@ -30,7 +30,8 @@
 // in the seeds' order (kept: no chain or snout ordering). In every frame each track searches the
 // band-pass near its prediction (MarkerDetector::search_near, radius = the gate) and the joint
 // assignment settles conflicts; no full-frame candidate list is needed, so unrelated dark
-// structures (bone, teeth) never compete.
+// structures (bone, teeth) never compete, and frames other than every 50th are prepared for the
+// windows only (prepare_windows).
 #include <functional>
 #include <optional>
 #include <string>
