@@ -63,9 +63,10 @@ bool MarkerDetector::adapt_profile(const PreparedFrame& frame,
   profile_fixed_ = true;
   // A disc blurred by more than kMaxBlurOfRadius of its radius has lost its flat top: a rounded
   // blob (an image intensifier's small beads), on which the Gaussian spot of marker_sigma()
-  // serves better. Measured on the real pig videos (docs/tracking.md): fitted blurs of 0.4–0.8
-  // radii, where every disc, fitted or not, lands 0.01–0.03 px further from XMALab's points than
-  // the Gaussian; the sharp discs of the bench fit 0.24–0.31 radii.
+  // serves better, although the disc fits its pixels better. Measured on the real pig videos
+  // (docs/tracking.md): fitted blurs of 0.39–0.83 radii, where the fitted disc lands 0.001–0.02 px
+  // further from XMALab's points than the Gaussian (a blurrier disc further still); the sharp
+  // discs of the bench fit 0.24–0.31 radii.
   if (blur <= kMaxBlurOfRadius * radius) {
     position_profile_.emplace(radius, blur, profile_reach_px());
   }
