@@ -48,6 +48,7 @@ void run_bench_accuracy(const BenchAccuracyArguments& args) {
   using Sweep = std::function<core::AccuracySweep(bool)>;
   const std::vector<std::pair<std::string, Sweep>> sweeps = {
       {"tracking: marker localization", tracking::localization_accuracy_sweep},
+      {"tracking: marker localization, textured", tracking::textured_localization_accuracy_sweep},
       {"tracking: wave fit", tracking::wave_fit_accuracy_sweep},
       {"emg: burst onsets", emg::detector_accuracy_sweep},
       {"rft_model: quadrature", rft::quadrature_accuracy_sweep},
@@ -64,12 +65,19 @@ void run_bench_accuracy(const BenchAccuracyArguments& args) {
       "midline's arc length equals L within 1e-9 for A/λ 0.01–1 (tests/core/body_wave_test.cpp).",
       "tracking: localization against the Cramér–Rao bound and the wave fit's standard-error "
       "coverage over 50 seeded trials: [tracking.md](tracking.md).",
-      "emg: every detector and SNR with missed and false bursts: [emg.md](emg.md).",
+      "tracking: accuracy against time for each method on textured frames from a second, "
+      "independent renderer, with a difference-of-Gaussians + weighted-centroid reference beside "
+      "it, and the four real pig x-ray videos against XMALab, unseeded: "
+      "[tracking.md](tracking.md), "
+      "\"Textured frames\" and \"Real-video results\".",
+      "emg: every detector and SNR with missed and false bursts, and two generators built "
+      "independently of emg/synth: [emg.md](emg.md).",
       "rft_model: elements × Gauss points × phases, error of η and of the phase lag: "
       "[rft_model.md](rft_model.md).",
       "dem: rod drag and swimmer η against dt, skin and bed size, energy drift against dt: "
       "[dem.md](dem.md).",
-      "neuromech: phase-lag error per electrode on constructed trials: "
+      "neuromech: phase-lag error per electrode on constructed trials, and on three midline "
+      "families that are not the project's wave model, through analyze with EMG at 12 and 3 dB: "
       "[neuromech.md](neuromech.md)."};
   nlohmann::json summary = nlohmann::json::array();
   for (const auto& [name, sweep] : sweeps) {

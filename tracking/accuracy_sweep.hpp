@@ -10,6 +10,8 @@
 namespace scincus::tracking {
 
 core::AccuracySweep localization_accuracy_sweep(bool quick);
+// The same on textured, vignetted frames, with a plain DoG + weighted-centroid reference row.
+core::AccuracySweep textured_localization_accuracy_sweep(bool quick);
 core::AccuracySweep wave_fit_accuracy_sweep(bool quick);
 
 }  // namespace scincus::tracking
