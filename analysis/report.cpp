@@ -8,6 +8,7 @@
 #include "core/json.hpp"
 #include "core/phase.hpp"
 #include "core/wave_json.hpp"
+#include "report/burst_csv.hpp"
 #include "report/csv.hpp"
 
 namespace scincus::analysis {
@@ -34,16 +35,9 @@ report::HtmlTable write_analysis_tables(const TrialAnalysis& a,
     report::write_csv(folder / "kinematics.csv", csv);
   }
   if (a.in.emg) {
-    report::CsvTable csv{{"channel", "cycle", "onset_s", "offset_s", "duration_s", "area",
-                          "intensity", "normalized_intensity", "open"},
-                         {}};
-    for (const auto& b : a.bursts) {
-      csv.rows.push_back(
-          {a.in.emg->channels[std::size_t(b.channel)].name, b.cycle ? std::to_string(*b.cycle) : "",
-           report::cell(b.onset_s, 9), report::cell(b.offset_s, 9), report::cell(b.duration_s),
-           report::cell(b.area), report::cell(b.intensity), report::cell(b.normalized_intensity),
-           b.open || b.open_onset ? "1" : "0"});
-    }
+    std::vector<std::string> names;
+    for (const auto& channel : a.in.emg->channels) names.push_back(channel.name);
+    const report::CsvTable csv = report::burst_csv(a.bursts, names);
     report::write_csv(folder / "bursts.csv", csv);
   }
   report::HtmlTable comparison_html{

@@ -18,6 +18,7 @@
 #include "emg/bursts.hpp"
 #include "emg/readers.hpp"
 #include "emg/sync.hpp"
+#include "report/burst_csv.hpp"
 
 namespace scincus::apps {
 namespace {
@@ -110,16 +111,9 @@ std::string hum_text(const emg::HumReport& hum, const std::string& units) {
 }
 
 std::string bursts_csv(const emg::EmgAnalysis& analysis) {
-  std::string text =
-      "channel,onset_s,offset_s,duration_s,area,intensity,normalized_intensity,open\n";
-  for (const auto& channel : analysis.channels) {
-    for (const auto& b : channel.bursts) {
-      text += fmt::format("{},{:.6f},{:.6f},{:.6f},{:.6g},{:.6g},{:.6g},{}\n", channel.name,
-                          b.onset_s, b.offset_s, b.duration_s, b.area, b.intensity,
-                          b.normalized_intensity, b.open ? "true" : "false");
-    }
-  }
-  return text;
+  std::vector<std::string> names;
+  for (const auto& channel : analysis.channels) names.push_back(channel.name);
+  return report::csv_text(report::burst_csv(analysis.bursts(), names));
 }
 
 void run_emg(const EmgArguments& args) {

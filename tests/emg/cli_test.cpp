@@ -114,7 +114,8 @@ TEST(EmgCli, SynthThenDetectRoundTrip) {
     }
     const std::string table = read_file(bursts_csv);
     EXPECT_EQ(table.substr(0, table.find('\n')),
-              "channel,onset_s,offset_s,duration_s,area,intensity,normalized_intensity,open");
+              "channel,cycle,onset_s,offset_s,duration_s,area,intensity,normalized_intensity,peak,"
+              "median_frequency_hz,open,open_onset");
     const auto file = scincus::core::open_trial(trial);
     EXPECT_EQ(scincus::core::read_emg(file).channels[1].s_svl.value(), 0.5);
     EXPECT_FALSE(scincus::core::read_bursts(file).empty());
