@@ -106,6 +106,8 @@ void run_run(const DemArguments& a) {
       {"initial_max_overlap_over_radius", r.initial_max_overlap_over_radius},
       {"initial_overlap_p99_over_radius", r.initial_overlap_p99_over_radius},
       {"overlap_p99_within_limit", r.overlap_p99_within_limit},
+      {"termination", std::string(core::to_string(r.termination))},
+      {"message", r.message},
       {"body_speed_m_s", r.body_speed_m_s},
       {"body_collision_time_s", r.body_collision_time_s ? nlohmann::json(*r.body_collision_time_s)
                                                         : nlohmann::json(nullptr)},

@@ -188,6 +188,8 @@ void run_emg(const EmgArguments& args) {
                           {"flat", c.flat},
                           {"hum", hum_json(c.hum)},
                           {"warnings", c.warnings},
+                          {"termination", std::string(core::to_string(c.termination))},
+                          {"message", c.message},
                           {"bursts", bursts}});
     }
     print_json({{"channels", channels}, {"warnings", analysis.warnings()}});

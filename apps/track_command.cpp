@@ -49,6 +49,8 @@ struct TrackSummary {
   int markers_requested = 0;
   std::optional<tracking::FieldOfView> field;
   std::optional<std::string> missing_report;
+  std::optional<core::Termination> termination;  // tracked here (not for imported points)
+  std::string message;
 };
 
 void check_arguments(const TrackArguments& args) {
@@ -110,6 +112,8 @@ TrackSummary track_from_video(TrackArguments& args) {
   summary.markers_requested = result.markers_requested;
   summary.field = std::move(result.field);
   summary.missing_report = std::move(result.missing_report);
+  summary.termination = result.termination;
+  summary.message = std::move(result.message);
   summary.tracks = std::move(result.tracks);
   return summary;
 }
@@ -179,6 +183,10 @@ void run_track(TrackArguments& args) {
     }
     out["missing"] =
         summary.missing_report ? nlohmann::json(*summary.missing_report) : nlohmann::json(nullptr);
+    if (summary.termination) {
+      out["termination"] = std::string(core::to_string(*summary.termination));
+      out["message"] = summary.message;
+    }
     print_json(out);
     return;
   }

@@ -1,7 +1,9 @@
 #pragma once
-// How an engine's solve or fit ended, one spelling for every engine (tracking's wave fit, the RFT
-// solve and sweep, the force-law fit): results carry `termination` and a `message` in words, and
-// files and --json print to_string(termination).
+// How an engine's solve, fit or run ended, one spelling for every engine: tracking's wave fit and
+// video tracking (poor_fit: requested markers missing), each EMG channel's detection (poor_fit: a
+// flat channel), a DEM run (poor_fit: contacts not resolved), the RFT solve and sweep, the
+// force-law fit. Results carry `termination` and a `message` in words, and files and --json print
+// to_string(termination).
 #include <string_view>
 
 namespace scincus::core {

@@ -89,12 +89,18 @@ RunResult run_scene_on(const Scene& scene, Particles grains, const RunOptions& o
   result.overlap_p99_over_radius = overlaps.p99();
   result.overlap_p99_within_limit = result.overlap_p99_over_radius <= scene.run.overlap_p99_limit;
   if (!result.overlap_p99_within_limit) {
-    core::log().warn(
-        "{}: the 99th percentile of contact overlap during the run is {:.4f} of a radius, above "
+    result.termination = core::Termination::poor_fit;
+    result.message = fmt::format(
+        "the 99th percentile of contact overlap during the run is {:.4f} of a radius, above "
         "run.overlap_p99_limit = {:.4f} (largest {:.4f}); lower run.dt_fraction or check the "
         "contact coefficients",
-        scene.file.string(), result.overlap_p99_over_radius, scene.run.overlap_p99_limit,
+        result.overlap_p99_over_radius, scene.run.overlap_p99_limit,
         result.max_overlap_over_radius);
+    core::log().warn("{}: {}", scene.file.string(), result.message);
+  } else {
+    result.message =
+        fmt::format("{} steps; 99th-percentile overlap {:.4f} of a radius (limit {:.4f})", steps,
+                    result.overlap_p99_over_radius, scene.run.overlap_p99_limit);
   }
   result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   result.steps = steps;
@@ -148,6 +154,8 @@ void write_run(const std::filesystem::path& path, const Scene& scene, const RunR
   h5.write_attribute("/dem", "initial_overlap_p99_over_radius", r.initial_overlap_p99_over_radius);
   h5.write_attribute("/dem", "overlap_p99_within_limit",
                      std::int64_t(r.overlap_p99_within_limit ? 1 : 0));
+  h5.write_attribute("/dem", "termination", std::string(core::to_string(r.termination)));
+  h5.write_attribute("/dem", "message", r.message);
   h5.write_attribute("/dem", "body_speed_m_s", r.body_speed_m_s);
   if (r.body_collision_time_s) {
     h5.write_attribute("/dem", "body_collision_time_s", *r.body_collision_time_s);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/field.hpp"
+#include "core/termination.hpp"
 #include "dem/bed.hpp"
 #include "dem/engine.hpp"
 
@@ -56,7 +57,12 @@ struct RunResult {
   double overlap_p99_over_radius = 0.0;
   double initial_max_overlap_over_radius = 0.0;
   double initial_overlap_p99_over_radius = 0.0;
-  bool overlap_p99_within_limit = true;         // run p99 ≤ run.overlap_p99_limit (else flagged)
+  bool overlap_p99_within_limit = true;  // run p99 ≤ run.overlap_p99_limit (else flagged)
+  // converged: the run reached its duration with its contacts resolved (p99 within the limit);
+  // poor_fit: it ran, but p99 overlap exceeded run.overlap_p99_limit, so forces and speeds carry
+  // the error of unresolved contacts (message: by how much). core/termination.hpp.
+  core::Termination termination = core::Termination::converged;
+  std::string message;
   std::optional<double> body_collision_time_s;  // grain–body collision time (intruders only)
   double body_speed_m_s = 0.0;                  // largest body surface speed (scene_body_speed)
   double surface_z_m = 0.0;

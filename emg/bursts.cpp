@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include <fmt/format.h>
+
 #include "core/error.hpp"
 #include "emg/edge_refinement.hpp"
 #include "emg/envelope.hpp"
@@ -671,6 +673,8 @@ EmgAnalysis analyze_emg(const core::EmgRecording& recording, const BurstOptions&
       flat.warnings.push_back("flat channel (every sample " +
                               (x.empty() ? std::string("absent") : core::format_value(*lo)) +
                               "): no EMG, no bursts");
+      flat.termination = core::Termination::poor_fit;
+      flat.message = flat.warnings.back();
       analysis.channels.push_back(std::move(flat));
       continue;
     }
@@ -700,6 +704,9 @@ EmgAnalysis analyze_emg(const core::EmgRecording& recording, const BurstOptions&
     analysis.detect_s += seconds_since(start);
     channel.name = name;
     channel.hum = std::move(hum);
+    channel.message =
+        fmt::format("{} bursts above {:.4g} (rest {:.3f}–{:.3f} s)", channel.bursts.size(),
+                    channel.threshold, channel.rest_start_s, channel.rest_end_s);
     analysis.channels.push_back(std::move(channel));
   }
   return analysis;

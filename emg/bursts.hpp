@@ -11,6 +11,7 @@
 
 #include "core/burst.hpp"
 #include "core/signal.hpp"
+#include "core/termination.hpp"
 #include "emg/hum.hpp"
 
 namespace scincus::emg {
@@ -148,6 +149,10 @@ struct ChannelBursts {
   int refined_at_bound = 0;     // onsets/offsets left at the crossing: change point at the bound
   int merged_after_refine = 0;  // pairs closer than min_gap after refinement, merged
   std::vector<std::string> warnings;  // flat channel, rest window clipped, ...
+  // converged: detection ran against a rest window (message: bursts, threshold, rest window);
+  // poor_fit: a flat channel, where there is nothing to detect (core/termination.hpp).
+  core::Termination termination = core::Termination::converged;
+  std::string message;
   core::BurstTable bursts;
   std::vector<BurstFlags> flags;  // one per burst
 };

@@ -119,6 +119,11 @@ void register_dem(py::module_& parent) {
       .def_readonly("collision_time_s", &dem::RunResult::collision_time_s)
       .def_readonly("wall_s", &dem::RunResult::wall_s)
       .def_readonly("particle_steps_per_s", &dem::RunResult::particle_steps_per_s)
+      .def_property_readonly(
+          "termination",
+          [](const dem::RunResult& r) { return std::string(core::to_string(r.termination)); },
+          "converged (contacts resolved) or poor_fit (p99 overlap above run.overlap_p99_limit)")
+      .def_readonly("message", &dem::RunResult::message)
       .def_readonly("effects", &dem::RunResult::effects)
       .def_readonly("max_overlap_over_radius", &dem::RunResult::max_overlap_over_radius)
       .def_readonly("surface_z_m", &dem::RunResult::surface_z_m)

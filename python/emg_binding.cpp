@@ -88,6 +88,11 @@ void register_emg(py::module_& m) {
       .def_readonly("rejected_spikes", &emg::ChannelBursts::rejected_spikes)
       .def_readonly("flat", &emg::ChannelBursts::flat)
       .def_readonly("warnings", &emg::ChannelBursts::warnings)
+      .def_property_readonly(
+          "termination",
+          [](const emg::ChannelBursts& c) { return std::string(core::to_string(c.termination)); },
+          "converged (detected against a rest window) or poor_fit (a flat channel)")
+      .def_readonly("message", &emg::ChannelBursts::message)
       .def_readonly("bursts", &emg::ChannelBursts::bursts)
       .def("__repr__", [](const emg::ChannelBursts& c) {
         return "ChannelBursts(name=" + py::repr(py::str(c.name)).cast<std::string>() +

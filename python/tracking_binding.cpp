@@ -23,6 +23,8 @@ struct TrackResult {
   int width = 0, height = 0, first_frame = 0, identity_breaks = 0, gaps_closed = 0;
   double detected_fraction = 0.0, unlinked_per_frame = 0.0;
   bool snout_known = false;
+  core::Termination termination = core::Termination::converged;
+  std::string message;
 };
 
 // A numpy array frames x height x width as the reader's in-memory source: uint8 and uint16 are
@@ -98,6 +100,8 @@ TrackResult track(const py::object& source, double fps, double px_per_mm,
   result.identity_breaks = video.identity_breaks;
   result.gaps_closed = video.gaps_closed;
   result.detected_fraction = video.detected_fraction;
+  result.termination = video.termination;
+  result.message = video.message;
   result.unlinked_per_frame = video.unlinked_per_frame;
   result.snout_known = video.snout_known;
   return result;
@@ -151,6 +155,11 @@ void register_tracking(py::module_& m) {
       .def_readonly("height", &TrackResult::height)
       .def_readonly("first_frame", &TrackResult::first_frame)
       .def_readonly("detected_fraction", &TrackResult::detected_fraction)
+      .def_property_readonly(
+          "termination",
+          [](const TrackResult& r) { return std::string(core::to_string(r.termination)); },
+          "converged (every requested marker in every frame) or poor_fit (some missing)")
+      .def_readonly("message", &TrackResult::message)
       .def_readonly("identity_breaks", &TrackResult::identity_breaks)
       .def_readonly("gaps_closed", &TrackResult::gaps_closed)
       .def_readonly("unlinked_per_frame", &TrackResult::unlinked_per_frame)

@@ -478,6 +478,12 @@ VideoTrackingResult track_video(VideoReader& reader, const VideoTrackingOptions&
   validate(options);
   VideoTrackingResult result = options.seeds_px.empty() ? track_found(reader, options, progress)
                                                         : track_seeded(reader, options, progress);
+  result.termination =
+      result.missing_report ? core::Termination::poor_fit : core::Termination::converged;
+  result.message = result.missing_report
+                       ? *result.missing_report
+                       : fmt::format("{} markers found in every one of {} frames",
+                                     result.tracks.markers(), result.tracks.frames());
   if (result.missing_report) {
     if (options.strict) {
       throw core::InputError(reader.source().string(), "--strict", *result.missing_report,

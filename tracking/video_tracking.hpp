@@ -39,6 +39,7 @@
 
 #include <Eigen/Core>
 
+#include "core/termination.hpp"
 #include "tracking/field_of_view.hpp"
 #include "tracking/linking.hpp"
 #include "tracking/marker_detection.hpp"
@@ -90,6 +91,10 @@ struct VideoTrackingResult {
   // Present when a requested marker is missing somewhere: which markers and frames (the text of
   // the warning that was logged).
   std::optional<std::string> missing_report;
+  // converged: every requested marker in every frame; poor_fit: some missing (message: which,
+  // where). Spelled as every engine's (core/termination.hpp).
+  core::Termination termination = core::Termination::converged;
+  std::string message;
 };
 
 // Reads every frame of `reader`. progress (optional) is called with the frame index.

@@ -177,7 +177,29 @@ TEST(OverlapGate, TinySandfishPassesDuringTheRun) {
   EXPECT_LE(r.overlap_p99_over_radius, 0.01);
   EXPECT_LE(r.initial_overlap_p99_over_radius, 0.01);
   EXPECT_TRUE(r.overlap_p99_within_limit);
+  EXPECT_EQ(r.termination, core::Termination::converged);
   EXPECT_GE(r.max_overlap_over_radius, r.overlap_p99_over_radius);
+}
+
+// A run whose contacts exceed the configured limit completes but says so: poor_fit, with the
+// measured p99 and the limit in the message. The limit is put between the bed's p99 at rest (which
+// must pass, or the bed is refused) and the run's, measured first with a coarse step that lets the
+// body press the grains harder.
+TEST(OverlapGate, ARunAboveTheLimitIsAPoorFitWithTheNumbersInItsMessage) {
+  Scene s = load_scene(scene_path("tiny_sandfish.toml"));
+  s.run.duration_s = std::min(s.run.duration_s, 0.05);
+  s.run.dt_fraction = 0.25;
+  RunOptions options;
+  options.threads = 1;
+  const RunResult first = run_scene(s, options);
+  ASSERT_GT(first.overlap_p99_over_radius, first.initial_overlap_p99_over_radius);
+  s.run.overlap_p99_limit =
+      0.5 * (first.overlap_p99_over_radius + first.initial_overlap_p99_over_radius);
+  const RunResult r = run_scene(s, options);
+  EXPECT_FALSE(r.overlap_p99_within_limit);
+  EXPECT_EQ(r.termination, core::Termination::poor_fit);
+  EXPECT_NE(r.message.find("run.overlap_p99_limit"), std::string::npos) << r.message;
+  EXPECT_EQ(first.termination, core::Termination::converged) << first.message;
 }
 
 }  // namespace

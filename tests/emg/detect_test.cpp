@@ -300,12 +300,16 @@ TEST(Detect, FlatChannelsAreWarned) {
   const auto analysis = analyze_emg(three, BurstOptions{});
   EXPECT_FALSE(analysis.channels[0].flat);
   EXPECT_FALSE(analysis.channels[0].bursts.empty());
+  EXPECT_EQ(analysis.channels[0].termination, core::Termination::converged);
+  EXPECT_NE(analysis.channels[0].message.find("bursts above"), std::string::npos);
   for (int c : {1, 2}) {
     const auto& channel = analysis.channels[std::size_t(c)];
     EXPECT_TRUE(channel.flat);
     EXPECT_TRUE(channel.bursts.empty());
     ASSERT_EQ(channel.warnings.size(), 1u);
     EXPECT_NE(channel.warnings[0].find("flat channel"), std::string::npos);
+    EXPECT_EQ(channel.termination, core::Termination::poor_fit);
+    EXPECT_EQ(channel.message, channel.warnings[0]);
   }
   EXPECT_EQ(analysis.warnings().size(), 2u);
 }

@@ -74,6 +74,8 @@ TEST(MissingMarkers, ShortfallIsReportedNotFilled) {
   EXPECT_NE(report.find("2 of the 8 requested markers were never found"), std::string::npos)
       << report;
   EXPECT_NE(report.find("missing in frames 8–10"), std::string::npos) << report;
+  EXPECT_EQ(result.termination, core::Termination::poor_fit);
+  EXPECT_EQ(result.message, report);
 }
 
 TEST(MissingMarkers, StrictMakesTheShortfallAnError) {
@@ -114,6 +116,8 @@ TEST(MissingMarkers, AllPresentMeansNoReport) {
   const VideoTrackingResult result = track_video(reader, options);
   EXPECT_FALSE(result.missing_report.has_value());
   EXPECT_DOUBLE_EQ(result.detected_fraction, 1.0);
+  EXPECT_EQ(result.termination, core::Termination::converged);
+  EXPECT_EQ(result.message, "5 markers found in every one of 6 frames");
 }
 
 }  // namespace
