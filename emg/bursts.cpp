@@ -4,11 +4,13 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "core/error.hpp"
 #include "emg/edge_refinement.hpp"
 #include "emg/envelope.hpp"
 #include "emg/filters.hpp"
+#include "emg/hysteresis_extent.hpp"
 #include "emg/spectra.hpp"
 
 namespace scincus::emg {
@@ -575,16 +577,67 @@ ChannelBursts detect_filtered(const std::vector<double>& filtered, double fs_hz,
   }
   // The spike rule judges each run before gaps are merged, so an ECG beat just before a burst is
   // dropped instead of being glued onto it (an onset tens of ms early).
+  const bool hysteresis_on = options.method == Method::threshold && min_duration > 1;
+  std::vector<Interval> runs, extents;
+  if (hysteresis_on) runs = intervals;
   result.rejected_spikes = reject_spikes(intervals, filtered, rest, fs_hz, options);
   std::vector<BurstFlags> flags(intervals.size());
   merge_close(intervals, flags, min_gap);
+  if (hysteresis_on) {
+    // Runs that make no burst (too short once merged, or too weak above spike_reject_hz on their
+    // own): their extent on the slower statistic, above the lower threshold
+    // (emg/hysteresis_extent.hpp). An extent of min_duration or more is a burst if it passes the
+    // spike rule as a whole.
+    std::optional<HysteresisExtent> hysteresis;
+    std::size_t k = 0;  // intervals and runs are both in time order
+    for (const Interval& run : runs) {
+      while (k < intervals.size() && intervals[k].offset <= run.onset) ++k;
+      if (k < intervals.size() && intervals[k].onset < run.offset &&
+          intervals[k].offset - intervals[k].onset >= min_duration) {
+        continue;  // part of a burst already
+      }
+      if (!hysteresis) hysteresis.emplace(filtered, rest.start, rest.end, min_duration, options.h);
+      const auto extent = hysteresis->extent(run);
+      // New bursts only: one reaching within min_gap of a burst found at the upper threshold
+      // would be glued onto it and move its (already refined) onset.
+      if (!extent || std::any_of(intervals.begin(), intervals.end(), [&](const Interval& iv) {
+            return iv.offset - iv.onset >= min_duration && iv.onset < extent->offset + min_gap &&
+                   extent->onset < iv.offset + min_gap;
+          })) {
+        continue;
+      }
+      extents.push_back(*extent);
+    }
+    if (!extents.empty()) {
+      result.rejected_spikes += reject_spikes(extents, filtered, rest, fs_hz, options);
+      intervals.insert(intervals.end(), extents.begin(), extents.end());
+      std::sort(intervals.begin(), intervals.end(),
+                [](const Interval& a, const Interval& b) { return a.onset < b.onset; });
+      flags.assign(intervals.size(), BurstFlags{});
+      merge_close(intervals, flags, min_gap);
+    }
+  }
   std::erase_if(intervals, [&](const Interval& iv) {
     return iv.offset - iv.onset < std::max<std::size_t>(1, min_duration);
   });
   flags.assign(intervals.size(), BurstFlags{});
+  for (std::size_t i = 0, e = 0; i < intervals.size(); ++i) {
+    while (e < extents.size() && extents[e].offset <= intervals[i].onset) ++e;
+    flags[i].hysteresis = e < extents.size() && extents[e].onset < intervals[i].offset;
+  }
   if (options.refine) {
     refine_intervals(intervals, flags, filtered, rest, fs_hz, options, one_sided);
     result.merged_after_refine = merge_close(intervals, flags, min_gap);
+    // A burst found by hysteresis whose refined edges leave less than min_duration is a fragment
+    // (the tail of a burst, BMC's record at 0.94 s), not a burst.
+    std::size_t out = 0;
+    for (std::size_t i = 0; i < intervals.size(); ++i) {
+      if (flags[i].hysteresis && intervals[i].offset - intervals[i].onset < min_duration) continue;
+      intervals[out] = intervals[i];
+      flags[out++] = flags[i];
+    }
+    intervals.resize(out);
+    flags.resize(out);
     for (const auto& f : flags)
       result.refined_at_bound += int(f.onset_at_bound) + f.offset_at_bound;
   }

@@ -130,6 +130,9 @@ struct BurstFlags {
   bool onset_at_bound = false;
   bool offset_at_bound = false;
   bool merged = false;  // closer than min_gap to its neighbour after refinement: merged into one
+  // Found by hysteresis (emg/hysteresis_extent.hpp): its runs above the threshold were too short
+  // for a burst, its extent on the min_duration RMS above h − 1 rest SDs long enough.
+  bool hysteresis = false;
 };
 
 struct ChannelBursts {

@@ -150,8 +150,11 @@ double true_speed_ratio(const CoherentTrial& trial) {
   return neuromech::testing::true_speed_ratio(events, trial.midline.period());
 }
 
-// min_cycles: of the 13 bursts each electrode gets after the quiet start, how many must be matched
-// (at 3 dB the detector misses the weakest few: 6 of 130 here).
+// min_cycles: of the 13 bursts each electrode gets after the quiet start, how many must be matched;
+// over the trial's five electrodes at most 2 % may be missed (1 of 65). At 3 dB the envelope
+// threshold alone missed 6 of 130; with hysteresis (emg/hysteresis_extent.hpp) 1, whose envelope
+// crosses the threshold only for 6.5 ms. A per-electrode bound of 13 would allow no miss at all, a
+// stricter rule than the 2 %; the trial total is that rule.
 void check(Family family, double snr_db, double lag_tolerance, int min_cycles, unsigned seed) {
   testing::TempDir dir;
   const CoherentTrial trial = write_trial(dir / "trial.h5", family, snr_db, seed);
@@ -166,6 +169,7 @@ void check(Family family, double snr_db, double lag_tolerance, int min_cycles, u
   ASSERT_EQ(summary["curvature_representation"]["chosen"], "graph") << label;
   const auto& electrodes = summary["electrodes"];
   ASSERT_EQ(electrodes.size(), kElectrodesSvl.size()) << summary.dump(2);
+  int matched = 0;
   for (const auto& e : electrodes) {
     const double s_svl = e["s_svl"].get<double>();
     ASSERT_TRUE(e["measured_lag_mean"].is_number()) << label << " " << e.dump();
@@ -178,9 +182,13 @@ void check(Family family, double snr_db, double lag_tolerance, int min_cycles, u
         e["measured_lag_ci95_low"].get<double>(), e["measured_lag_ci95_high"].get<double>());
     EXPECT_NEAR(core::wrap_phase(lag - truth), 0.0, lag_tolerance) << label << " " << s_svl;
     EXPECT_GE(e["n_cycles"].get<int>(), min_cycles) << label;
+    matched += e["n_cycles"].get<int>();
     EXPECT_LE(e["measured_lag_ci95_low"].get<double>(), lag);
     EXPECT_GE(e["measured_lag_ci95_high"].get<double>(), lag);
   }
+  const int bursts = 13 * int(kElectrodesSvl.size());
+  EXPECT_LE(double(bursts - matched), 0.02 * bursts)
+      << label << ": " << matched << " of " << bursts;
   const double ratio = summary["v_emg_over_v_curvature"].get<double>();
   const double truth = true_speed_ratio(trial);
   std::printf("%s v_EMG/v_curvature %.4f (truth %.4f, %+.2f %%)\n", label.c_str(), ratio, truth,
@@ -192,12 +200,12 @@ TEST(CoherentTrial, FixedHeadSineLagsAt12And3Db) {
   // Requirement: every electrode's mean lag within 0.01 cycles of the truth at 12 dB and within
   // 0.03 at 3 dB; v_EMG/v_curvature within 3 %.
   check(Family::fixed_head, 12.0, 0.01, 13, 21);
-  check(Family::fixed_head, 3.0, 0.03, 10, 22);
+  check(Family::fixed_head, 3.0, 0.03, 12, 22);
 }
 
 TEST(CoherentTrial, TailGrowingWaveLagsAt12And3Db) {
   check(Family::growing, 12.0, 0.01, 13, 31);
-  check(Family::growing, 3.0, 0.03, 10, 32);
+  check(Family::growing, 3.0, 0.03, 12, 32);
 }
 
 }  // namespace

@@ -81,10 +81,12 @@ std::vector<double> inband_ratios(const testing::RampedEmg& record, const EmgAna
 // bound at 3 dB (≤ 8 ms), defaults throughout. At 3 dB this construction is harder than the
 // independent one at the same nominal SNR (its carriers put part of their power above the 450 Hz
 // band edge, and gamma(8) amplitudes fall below half the mean 5 % of the time: a median burst has
-// 6× the rest's in-band power, the weakest tenth under 3.3×): about 10 % are missed, by the
-// envelope threshold (h = 4): refinement only moves edges, it neither finds nor loses bursts. What
-// is asserted there is that only weak bursts are missed: each below the median burst's in-band
-// power.
+// 6× the rest's in-band power, the weakest tenth under 3.3×). The envelope threshold alone (h = 4)
+// missed 37 of 346 (10.7 %), 26 of them with runs above it too short to merge into 30 ms;
+// hysteresis (emg/hysteresis_extent.hpp) finds all but 11 (3.2 %): 3 whose envelope never crosses
+// the threshold, 4 that cross it only in runs under min_run_ms, 4 whose RMS extent stays short.
+// Asserted at 3 dB: at most 3.5 % missed (the 2 % is not reached here), and only weak
+// bursts missed, each below the median burst's in-band power.
 TEST(RampedEmg, OnsetAccuracyAt10And3Db) {
   for (double snr_db : {10.0, 3.0}) {
     RampedEmgOptions o;
@@ -116,6 +118,7 @@ TEST(RampedEmg, OnsetAccuracyAt10And3Db) {
         if (!any) strongest_missed = std::max(strongest_missed, ratios[j]);
       }
       EXPECT_LT(strongest_missed, median_burst) << label;
+      EXPECT_LE(double(score.missed), 0.035 * score.truth) << label;
     }
     std::printf(
         "[ ramped %s ] %d bursts: median onset %.2f ms, missed %d (in-band power of the "
