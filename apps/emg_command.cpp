@@ -180,7 +180,8 @@ void run_emg(const EmgArguments& args) {
                           {"open", b.open},
                           {"onset_at_bound", flags.onset_at_bound},
                           {"offset_at_bound", flags.offset_at_bound},
-                          {"merged_after_refine", flags.merged}});
+                          {"merged_after_refine", flags.merged},
+                          {"hysteresis", flags.hysteresis}});
       }
       channels.push_back({{"name", c.name},
                           {"fs_hz", c.fs_hz},

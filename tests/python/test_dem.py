@@ -70,6 +70,8 @@ def test_run_matches_cli(cli_json, scene_file, tmp_path):
     assert result.collision_time_s == expected["collision_time_s"]
     assert result.effects == expected["effects"]
     assert result.max_overlap_over_radius == expected["max_overlap_over_radius"]
+    assert result.termination == expected["termination"] == "converged"
+    assert result.message == expected["message"]
     assert len(result.intruders) == len(expected["intruders"]) == 1
     rod = result.intruders[0]
     assert rod.name == expected["intruders"][0]["name"]

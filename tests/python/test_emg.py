@@ -22,6 +22,8 @@ def assert_same(analysis, expected):
         assert channel.name == want["name"]
         assert channel.fs_hz == want["fs_hz"]
         assert channel.rest_intensity == want["rest_intensity"]
+        assert channel.termination == want["termination"] == "converged"
+        assert channel.message == want["message"] and "bursts above" in channel.message
         bursts = channel.bursts
         assert len(bursts) == len(want["bursts"]) > 0
         assert list(bursts.onset_s) == [b["onset_s"] for b in want["bursts"]]

@@ -106,6 +106,8 @@ def test_track_matches_cli(cli, cli_json, video, tmp_path):
     assert result.tracks.markers == expected["markers"] == 6
     assert result.detected_fraction == expected["detected_fraction"]
     assert result.identity_breaks == expected["identity_breaks"]
+    assert result.termination == expected["termination"] == "converged"
+    assert result.message == expected["message"]
     assert np.array_equal(result.tracks.x_m, written.x_m, equal_nan=True)
     assert np.array_equal(result.tracks.y_m, written.y_m, equal_nan=True)
     assert np.array_equal(result.tracks.quality, written.quality)
