@@ -25,7 +25,8 @@ report::Series series(std::string title, report::SeriesStyle style, std::string 
 constexpr const char* kLagAxis =
     "phase lag (cycles)\n> 0: onset after maximal convexity of the electrode's side";
 
-// Measured lags with SD, and the RFT and DEM predictions along the body (broken where they wrap).
+// Measured lags with SD and the bootstrap 95 % interval of each mean, and the RFT and DEM
+// predictions along the body (broken where they wrap).
 report::Figure phase_lag_figure(const TrialAnalysis& a) {
   report::Figure figure;
   figure.name = "phase_lag_vs_position";
@@ -34,13 +35,24 @@ report::Figure phase_lag_figure(const TrialAnalysis& a) {
   panel.x_label = "electrode position s (SVL)";
   panel.y_label = kLagAxis;
   auto m = series("measured mean ± SD", report::SeriesStyle::errorbars, "#1b5e9e");
-  for (const auto& row : a.table) {
+  auto ci =
+      series("bootstrap 95 % interval of the mean", report::SeriesStyle::errorbars, "#000000");
+  ci.line_width = 3.0;
+  for (std::size_t e = 0; e < a.table.size(); ++e) {
+    const auto& row = a.table[e];
     if (row.n_cycles == 0) continue;
     m.x.push_back(row.s_svl);
     m.y.push_back(row.measured_mean);
     m.y_error.push_back(std::isfinite(row.measured_sd) ? row.measured_sd : 0.0);
     m.labels.push_back(fmt::format("n={}", row.n_cycles));
+    if (e < a.measured.size() && std::isfinite(a.measured[e].onset_lag.ci95_low)) {
+      ci.x.push_back(row.s_svl);
+      ci.y.push_back(row.measured_mean);
+      ci.y_low.push_back(a.measured[e].onset_lag.ci95_low);
+      ci.y_high.push_back(a.measured[e].onset_lag.ci95_high);
+    }
   }
+  if (!ci.x.empty()) panel.series.push_back(ci);  // under the means, which stay visible
   panel.series.push_back(m);
   auto prediction = [&](const std::vector<neuromech::ElectrodeLags>& curve, std::string title,
                         report::SeriesStyle style, std::string color) {

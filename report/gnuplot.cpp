@@ -71,7 +71,10 @@ struct Blocks {
     data << "# " << (series.title.empty() ? "series" : series.title) << "\n";
     for (std::size_t i = 0; i < series.x.size() && i < series.y.size(); ++i) {
       data << number(series.x[i]) << ' ' << number(series.y[i]);
-      if (!series.y_error.empty()) {
+      if (!series.y_low.empty()) {
+        data << ' ' << number(i < series.y_low.size() ? series.y_low[i] : series.y[i]) << ' '
+             << number(i < series.y_high.size() ? series.y_high[i] : series.y[i]);
+      } else if (!series.y_error.empty()) {
         data << ' ' << number(i < series.y_error.size() ? series.y_error[i] : 0.0);
       }
       data << '\n';
@@ -107,6 +110,8 @@ std::optional<std::pair<double, double>> y_extent(const Panel& panel, bool secon
       if (!std::isfinite(s.y[i])) continue;
       low = std::min(low, s.y[i] - e);
       high = std::max(high, s.y[i] + e);
+      if (i < s.y_low.size() && std::isfinite(s.y_low[i])) low = std::min(low, s.y_low[i]);
+      if (i < s.y_high.size() && std::isfinite(s.y_high[i])) high = std::max(high, s.y_high[i]);
     }
   }
   if (!(high > low)) return std::nullopt;
@@ -185,7 +190,9 @@ void panel_script(std::ostringstream& gp, const Panel& panel, const std::string&
   for (const auto& series : panel.series) {
     if (!has_points(series)) continue;
     const int index = blocks.add_series(series);
-    std::string columns = series.style == SeriesStyle::errorbars ? "1:2:3" : "1:2";
+    std::string columns = series.style != SeriesStyle::errorbars ? "1:2"
+                          : series.y_low.empty()                 ? "1:2:3"
+                                                                 : "1:2:3:4";
     std::string item =
         fmt::format("{} index {} using {} with {} lw {}", gnuplot_string(data_file), index, columns,
                     style_text(series.style), number(series.line_width));

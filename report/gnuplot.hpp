@@ -19,8 +19,9 @@ enum class SeriesStyle { points, lines, linespoints, errorbars, filled_steps };
 struct Series {
   std::string title;  // legend entry; empty: no entry
   std::vector<double> x, y;
-  std::vector<double> y_error;      // for errorbars
-  std::vector<std::string> labels;  // optional text at each point (e.g. "n=12")
+  std::vector<double> y_error;        // for errorbars: y ± y_error
+  std::vector<double> y_low, y_high;  // for errorbars from y_low to y_high (instead of y_error)
+  std::vector<std::string> labels;    // optional text at each point (e.g. "n=12")
   SeriesStyle style = SeriesStyle::linespoints;
   std::string color = "";    // gnuplot colour name or #rrggbb; empty: gnuplot's cycle
   bool second_axis = false;  // plot against y2

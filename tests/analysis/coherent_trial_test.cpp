@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <numbers>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -189,6 +190,21 @@ void check(Family family, double snr_db, double lag_tolerance, int min_cycles, u
   const int bursts = 13 * int(kElectrodesSvl.size());
   EXPECT_LE(double(bursts - matched), 0.02 * bursts)
       << label << ": " << matched << " of " << bursts;
+  // The figure draws each mean's bootstrap interval: the block of the figure's data file holds the
+  // JSON's interval at every electrode (x, mean, low, high).
+  const std::string data =
+      testing::read_file(dir / "report" / "figures" / "phase_lag_vs_position.dat");
+  const auto block = data.find("# bootstrap 95 % interval of the mean\n");
+  ASSERT_NE(block, std::string::npos) << data;
+  std::istringstream rows(
+      data.substr(block + std::string("# bootstrap 95 % interval of the mean\n").size()));
+  for (const auto& e : electrodes) {
+    double x = 0, mean = 0, low = 0, high = 0;
+    ASSERT_TRUE(rows >> x >> mean >> low >> high) << data;
+    EXPECT_NEAR(x, e["s_svl"].get<double>(), 1e-9);
+    EXPECT_NEAR(low, e["measured_lag_ci95_low"].get<double>(), 1e-6);
+    EXPECT_NEAR(high, e["measured_lag_ci95_high"].get<double>(), 1e-6);
+  }
   const double ratio = summary["v_emg_over_v_curvature"].get<double>();
   const double truth = true_speed_ratio(trial);
   std::printf("%s v_EMG/v_curvature %.4f (truth %.4f, %+.2f %%)\n", label.c_str(), ratio, truth,
