@@ -72,7 +72,7 @@ class AnalyzeEndToEnd : public ::testing::Test {
 };
 
 TEST_F(AnalyzeEndToEnd, RecoversThePhaseLagPatternAndWaveSpeeds) {
-  // Tolerances from the issue: lags within 0.03 cycles of the generator's truth, v_EMG/v_curvature
+  // Tolerances: lags within 0.03 cycles of the generator's truth, v_EMG/v_curvature
   // within 10 %. The errors come from the tracked curvature (10 markers, spline) and the EMG onset
   // detector (≈ 5–10 ms at 15 dB SNR, i.e. ≈ 0.02 cycles at 3 Hz).
   EXPECT_EQ(testing::read_file(trial()), testing::read_file(dir() / "trial_before.h5"))

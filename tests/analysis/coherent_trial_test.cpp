@@ -155,7 +155,7 @@ double true_speed_ratio(const CoherentTrial& trial) {
 // over the trial's five electrodes at most 2 % may be missed (1 of 65). At 3 dB the envelope
 // threshold alone missed 6 of 130; with hysteresis (emg/hysteresis_extent.hpp) 1, whose envelope
 // crosses the threshold only for 6.5 ms. A per-electrode bound of 13 would allow no miss at all, a
-// stricter rule than the 2 %; the trial total is that rule.
+// stricter rule than the 2 % target; the trial total is that rule.
 void check(Family family, double snr_db, double lag_tolerance, int min_cycles, unsigned seed) {
   testing::TempDir dir;
   const CoherentTrial trial = write_trial(dir / "trial.h5", family, snr_db, seed);

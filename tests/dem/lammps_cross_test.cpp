@@ -160,7 +160,7 @@ TEST(LammpsCross, TwoParticleCollisionMatchesTheAccurateSolution) {
       "LAMMPS %.9g, scincus %.9g m/s (restitution %.5f)\n",
       ref.max_overlap_m, lammps.max_overlap_m, scincus.max_overlap_m, ref.rebound_speed_m_s,
       lammps.rebound_speed_m_s, scincus.rebound_speed_m_s, ref.rebound_speed_m_s / kImpact);
-  // 0.1 %: the bound. At 500 steps per collision, velocity Verlet's error is O(dt²) ≈ 1e-5.
+  // 0.1 %: the bound asked for. At 500 steps per collision, velocity Verlet's error is O(dt²) ≈ 1e-5.
   EXPECT_NEAR(lammps.max_overlap_m, ref.max_overlap_m, 1e-3 * ref.max_overlap_m);
   EXPECT_NEAR(lammps.rebound_speed_m_s, ref.rebound_speed_m_s, 1e-3 * ref.rebound_speed_m_s);
   EXPECT_NEAR(scincus.max_overlap_m, lammps.max_overlap_m, 1e-3 * lammps.max_overlap_m);

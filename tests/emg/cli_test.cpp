@@ -69,7 +69,7 @@ RoundTripScore score_round_trip(const nlohmann::json& truth, const nlohmann::jso
 }
 
 // Constructed ground truth through the executable (synth emg → CSV + truth JSON → emg). Criteria
-// from the issue at 10 dB: no missed burst, no false burst, median onset error ≤ 2 ms; without hum
+// from the accuracy targets at 10 dB: no missed burst, no false burst, median onset error ≤ 2 ms; without hum
 // every onset within 5 ms (the bench's 90th percentile at 4 kHz is ≈ 3 ms). With 50 Hz hum (3× the
 // noise SD, 7× the in-band noise) and --notch 50 the median and the counts must hold too; single
 // onsets next to a burst can move by ~10–20 ms there (the notch's ringing, docs/emg.md), which is

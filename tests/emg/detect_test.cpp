@@ -1,5 +1,5 @@
 // Burst detection on constructed ground truth (the synthetic generator's known bursts) and the
-// hard cases of the issue.
+// hard cases of the detector.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -48,7 +48,7 @@ TEST(Envelope, TkeoOfSinusoidIsConstant) {
 
 // Constructed ground truth at three SNRs, every method. Tolerances: the bench (docs/emg.md)
 // measures medians of ≈0.5–1.5 ms at ≥ 10 dB and ≈2–4 ms at 3 dB on 4 kHz records; the bounds
-// below are the issue's targets (2 ms at 10 dB, 10 ms at 3 dB) with a 1.5× margin for the small
+// below are the accuracy targets (2 ms at 10 dB, 10 ms at 3 dB) with a 1.5× margin for the small
 // sample of bursts in a test-sized record.
 TEST(Detect, SyntheticOnsetsAtSeveralSnrs) {
   for (const Method method : {Method::threshold, Method::double_threshold, Method::tkeo}) {
@@ -224,7 +224,7 @@ TEST(Detect, TooShortRestIsAnError) {
   EXPECT_THROW(analyze_emg(rec, automatic), core::InputError);
 }
 
-// A rest window reaching outside the record (the issue's --rest 0:0.2 on a record whose first
+// A rest window reaching outside the record (--rest 0:0.2 on a record whose first
 // sample is at 0.001 s) is clipped to the record with a warning, not refused.
 TEST(Detect, RestWindowOutsideTheRecordIsClippedWithANote) {
   auto o = short_record(10);

@@ -86,7 +86,7 @@ void expect_gaps_hold(const EmgAnalysis& analysis, double min_gap_s) {
   }
 }
 
-// Criteria (the issue's): ≤ 2 ms median onset error at 10 dB and ≤ 8 ms at 3 dB, ≤ 2 % missed,
+// Criteria (the accuracy targets): ≤ 2 ms median onset error at 10 dB and ≤ 8 ms at 3 dB, ≤ 2 % missed,
 // ≤ 1 false burst per 100 true ones, and at least as good as the reference on the same arrays.
 // The truth onset is the first sample of each 2–5 ms raised-cosine rise; refinement fits a rise
 // on the causal band-pass (emg/edge_refinement.hpp), 1.6–1.7 ms at 10 dB. Before, the step model

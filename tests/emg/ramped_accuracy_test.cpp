@@ -85,7 +85,7 @@ std::vector<double> inband_ratios(const testing::RampedEmg& record, const EmgAna
 // missed 37 of 346 (10.7 %), 26 of them with runs above it too short to merge into 30 ms;
 // hysteresis (emg/hysteresis_extent.hpp) finds all but 11 (3.2 %): 3 whose envelope never crosses
 // the threshold, 4 that cross it only in runs under min_run_ms, 4 whose RMS extent stays short.
-// Asserted at 3 dB: at most 3.5 % missed (the 2 % is not reached here), and only weak
+// Asserted at 3 dB: at most 3.5 % missed (the 2 % target is not reached here), and only weak
 // bursts missed, each below the median burst's in-band power.
 TEST(RampedEmg, OnsetAccuracyAt10And3Db) {
   for (double snr_db : {10.0, 3.0}) {

@@ -44,7 +44,7 @@ TEST(WaveCommand, CsvToJsonAndTrialFile) {
     EXPECT_TRUE(json.contains(key)) << key;
   }
   EXPECT_EQ(json.size(), 17u);  // every WaveParameters field, each Estimate with its SE
-  // Constructed truth (tests/tracking/synthetic_wave.hpp); the 1 % / 0.02 criteria.
+  // Constructed truth (tests/tracking/synthetic_wave.hpp); the 1 % / 0.02 criteria.
   EXPECT_NEAR(json["A_mm"].get<double>() / (truth.amplitude_m * 1e3), 1.0, 0.01);
   EXPECT_NEAR(json["lambda_mm"].get<double>() / (truth.lambda_m * 1e3), 1.0, 0.01);
   EXPECT_NEAR(json["f_hz"].get<double>() / truth.f_hz, 1.0, 0.01);
