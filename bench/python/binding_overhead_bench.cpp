@@ -3,8 +3,10 @@
 // and EMG, default settings. The trial is named by SCINCUS_BENCH_TRIAL (the sample trial).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "core/trial_file.hpp"
 #include "emg/bursts.hpp"
@@ -25,6 +27,24 @@ void BM_FitWave(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_FitWave)->Unit(benchmark::kMillisecond);
+
+// The same with the caches cleared before each call (8 MB written, untimed), as the interpreter's
+// own work between Python calls may leave them: whether a Python-side excess is the binding or the
+// surroundings of the call.
+void BM_FitWaveColdCache(benchmark::State& state) {
+  const auto file = scincus::core::open_trial(trial_path());
+  const auto tracks = scincus::core::read_tracks(file);
+  std::vector<char> other(std::size_t(8) << 20);
+  char value = 1;
+  for (auto _ : state) {
+    state.PauseTiming();
+    std::fill(other.begin(), other.end(), value++);
+    benchmark::DoNotOptimize(other.data());
+    state.ResumeTiming();
+    benchmark::DoNotOptimize(scincus::tracking::fit_wave(tracks));
+  }
+}
+BENCHMARK(BM_FitWaveColdCache)->Unit(benchmark::kMillisecond);
 
 void BM_EmgBursts(benchmark::State& state) {
   const auto file = scincus::core::open_trial(trial_path());
