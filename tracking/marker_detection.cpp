@@ -332,22 +332,8 @@ void check_frame(const cv::Mat& frame, const cv::Mat& usable) {
 
 PreparedFrame MarkerDetector::prepare_windows(const cv::Mat& frame, const cv::Mat& usable,
                                               const PreparedFrame& reference) const {
-  check_frame(frame, usable);
-  PreparedFrame prepared;
-  prepared.image_ = frame;
-  prepared.usable_ = usable;
-  prepared.kernel_ = bandpass_kernel_;
-  cv::Mat level;  // as prepare() builds the background from
-  if (search_scale_ == 2) {
-    cv::pyrDown(frame, level);
-  } else {
-    level = frame;
-  }
-  const cv::Mat background = estimate_background(level);
-  prepared.background_ = background;
-  prepared.background_scale_x_ = double(frame.cols) / background.cols;
-  prepared.background_scale_y_ = double(frame.rows) / background.rows;
-  prepared.pixel_noise_ = pixel_noise(frame, background, usable);
+  cv::Mat level;
+  PreparedFrame prepared = prepare_background(frame, usable, level);
   prepared.median_ = reference.median_;
   prepared.noise_sd_ = reference.noise_sd_;
   const int tile = PreparedFrame::kTile;
@@ -361,26 +347,31 @@ PreparedFrame MarkerDetector::prepare_windows(const cv::Mat& frame, const cv::Ma
   return prepared;
 }
 
-PreparedFrame MarkerDetector::prepare(const cv::Mat& frame, const cv::Mat& usable) const {
+PreparedFrame MarkerDetector::prepare_background(const cv::Mat& frame, const cv::Mat& usable,
+                                                 cv::Mat& level) const {
   check_frame(frame, usable);
   PreparedFrame prepared;
   prepared.image_ = frame;
   prepared.usable_ = usable;
   prepared.kernel_ = bandpass_kernel_;
-  const double d = options_.marker_diameter_px;
-
   // Search level: the frame, or one pyrDown of it.
-  cv::Mat level;
   if (search_scale_ == 2) {
     cv::pyrDown(frame, level);
   } else {
     level = frame;
   }
-  const cv::Mat background = estimate_background(level);
-  prepared.background_ = background;
-  prepared.background_scale_x_ = double(frame.cols) / background.cols;
-  prepared.background_scale_y_ = double(frame.rows) / background.rows;
-  prepared.pixel_noise_ = pixel_noise(frame, background, usable);
+  prepared.background_ = estimate_background(level);
+  prepared.background_scale_x_ = double(frame.cols) / prepared.background_.cols;
+  prepared.background_scale_y_ = double(frame.rows) / prepared.background_.rows;
+  prepared.pixel_noise_ = pixel_noise(frame, prepared.background_, usable);
+  return prepared;
+}
+
+PreparedFrame MarkerDetector::prepare(const cv::Mat& frame, const cv::Mat& usable) const {
+  cv::Mat level;
+  PreparedFrame prepared = prepare_background(frame, usable, level);
+  const cv::Mat background = prepared.background_;
+  const double d = options_.marker_diameter_px;
 
   // Search band-pass: contrast at the search level, low-passed.
   cv::Mat level_background;

@@ -226,6 +226,10 @@ class MarkerDetector {
   double profile_reach_px() const;  // the farthest a score window reaches, px
   // The flat-field background (step 1) from the search level (the frame or its pyrDown).
   cv::Mat estimate_background(const cv::Mat& level) const;
+  // The part of prepare() and prepare_windows() both need: the frame checked, the search level
+  // (the frame or one pyrDown of it, into `level`), its background and the pixel noise.
+  PreparedFrame prepare_background(const cv::Mat& frame, const cv::Mat& usable,
+                                   cv::Mat& level) const;
 
   DetectionOptions options_;
   std::optional<SpotProfile> position_profile_;  // the model's position spot (none: Gaussian)
