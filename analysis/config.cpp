@@ -3,30 +3,36 @@
 #include <algorithm>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "analysis/pipeline.hpp"
 #include "core/config.hpp"
 #include "core/error.hpp"
 #include "core/settings.hpp"
+#include "dem/shipped_scenes.hpp"
 
 namespace scincus::analysis {
 namespace fs = std::filesystem;
 
 namespace {
 
-// analysis.dem needs a scene that exists; a relative scene path is read from `folder` (the
+// analysis.dem needs a shipped scene or a scene file that exists (empty: the shipped default),
+// and a bed file, when one is named, that exists; relative paths are read from `folder` (the
 // configuration's, as a user writing it expects).
 void check_dem_scene(AnalysisSettings& analysis, const std::string& file, const fs::path& folder) {
   if (!analysis.dem) return;
+  auto existing = [&](std::string& path, const std::string& field, const std::string& what) {
+    if (fs::path(path).is_relative()) path = (folder / path).string();
+    if (!fs::is_regular_file(path)) throw core::InputError(file, field, path, what);
+  };
   auto& scene = analysis.dem_scene;
-  if (scene.empty()) {
-    throw core::InputError(file, "analysis.dem_scene", "\"\"",
-                           "a swimmer scene TOML when analysis.dem = true "
-                           "(e.g. dem/scenes/tiny_sandfish.toml)");
+  if (!scene.empty() && !dem::is_shipped_scene(scene)) {
+    existing(scene, "analysis.dem_scene",
+             "an existing scene file or a shipped scene (" +
+                 fmt::format("{}", fmt::join(dem::shipped_scene_names(), ", ")) + ")");
   }
-  if (fs::path(scene).is_relative()) scene = (folder / scene).string();
-  if (!fs::is_regular_file(scene))
-    throw core::InputError(file, "analysis.dem_scene", scene, "an existing scene file");
+  if (!analysis.dem_bed.empty())
+    existing(analysis.dem_bed, "analysis.dem_bed", "an existing bed file");
 }
 
 // The sections' own validation, once every section is read.

@@ -2,20 +2,63 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 
 #include "analysis/model_lags.hpp"
 #include "core/body_wave.hpp"
 #include "core/error.hpp"
+#include "dem/bed.hpp"  // prepare_bed, generate_grains
+#include "dem/bed_cache.hpp"
 #include "dem/scene.hpp"
+#include "dem/shipped_scenes.hpp"
 #include "dem/simulation.hpp"
 
 namespace scincus::analysis {
+namespace {
+
+dem::Scene load_dem_scene(const std::string& scene) {
+  const std::string name = scene.empty() ? kDefaultDemScene : scene;
+  return dem::is_shipped_scene(name) ? dem::shipped_scene(name, "analysis.dem_scene")
+                                     : dem::load_scene(name);
+}
+
+// A bed the scene does not name: prepared (with no body in the box, as dem::bed_scene), and kept
+// in input.bed_cache when one is given.
+dem::Particles generated_bed(const dem::Scene& scene, const DemPredictionInput& input,
+                             DemPrediction& out) {
+  if (input.bed_cache.empty()) {
+    out.bed_source = "prepared";
+    const dem::Scene bare = dem::bed_scene(scene);
+    return dem::prepare_bed(bare, dem::generate_grains(bare), input.threads).grains;
+  }
+  dem::CachedBed cached = dem::cached_bed(scene, input.bed_cache, input.threads);
+  out.bed_source = cached.reused ? "cache" : cached.file.empty() ? "prepared" : "prepared, cached";
+  out.bed_file = cached.file;
+  out.bed_note = cached.note;
+  return std::move(cached.grains);
+}
+
+}  // namespace
+
+std::filesystem::path default_bed_cache_dir() {
+  if (const char* dir = std::getenv("SCINCUS_CACHE_DIR"); dir && *dir) {
+    return std::filesystem::path(dir) / "beds";
+  }
+  if (const char* dir = std::getenv("XDG_CACHE_HOME"); dir && *dir) {
+    return std::filesystem::path(dir) / "scincus" / "beds";
+  }
+  if (const char* home = std::getenv("HOME"); home && *home) {
+    return std::filesystem::path(home) / ".cache" / "scincus" / "beds";
+  }
+  return {};
+}
 
 DemPrediction predict_with_dem(const DemPredictionInput& input) {
-  dem::Scene scene = dem::load_scene(input.scene);
+  dem::Scene scene = load_dem_scene(input.scene);
+  const std::string scene_name = scene.file.string();
   if (!scene.swimmer) {
-    throw core::InputError(input.scene.string(), "[swimmer]", "missing",
-                           "a swimmer scene for analysis.dem (e.g. dem/scenes/tiny_sandfish.toml)");
+    throw core::InputError(scene_name, "[swimmer]", "missing",
+                           "a swimmer scene for analysis.dem (e.g. sandfish_reduced)");
   }
   auto& swimmer = *scene.swimmer;
   swimmer.a_over_lambda = input.a_over_lambda;
@@ -28,14 +71,24 @@ DemPrediction predict_with_dem(const DemPredictionInput& input) {
   scene.run.duration_s = std::max(scene.run.duration_s, settle_s + input.cycles / input.f_hz);
   dem::validate_scene(scene);
   dem::RunOptions options;
-  options.threads = 1;
-  const dem::RunResult run = dem::run_scene(scene, options);
+  options.threads = input.threads;
+  options.bed = input.bed;
+  DemPrediction out;
+  out.scene = scene_name;
+  dem::RunResult run;
+  if (!input.bed.empty() || scene.bed.source == dem::BedSource::file) {
+    out.bed_source = input.bed.empty() ? "scene bed file" : "bed file";
+    out.bed_file = input.bed.empty() ? std::filesystem::path(scene.bed.file) : input.bed;
+    run = dem::run_scene(scene, options);
+  } else {
+    run = dem::run_scene_on(scene, generated_bed(scene, input, out), options);
+  }
   if (!run.swimmer || run.swimmer->torque.time_count() == 0) {
-    throw core::SolveError(input.scene.string(), "swimmer torque", "not recorded",
+    throw core::SolveError(scene_name, "swimmer torque", "not recorded",
                            "[recorders] joint_torques = true");
   }
-  DemPrediction out;
-  out.scene = input.scene.string();
+  out.termination = run.termination;
+  out.message = run.message;
   out.eta = run.swimmer->eta;
   out.v_x_m_s = run.swimmer->v_x_m_s;
   out.model_length_m = swimmer.length_m;

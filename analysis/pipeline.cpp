@@ -11,6 +11,7 @@
 #include "core/log.hpp"
 #include "core/settings.hpp"
 #include "core/trial_file.hpp"
+#include "dem/shipped_scenes.hpp"
 #include "report/csv.hpp"
 
 namespace scincus::analysis {
@@ -100,10 +101,16 @@ AnalysisOutcome analyze_trial(const fs::path& trial, const AnalysisConfig& confi
   a.trial = trial;
   a.source = trial.string();
   read_inputs(a, config);
-  // The report folder may not hold any input: the trial, its video, the configuration.
+  // The report folder may not hold any input: the trial, its video, the configuration, the DEM
+  // scene file and bed.
   std::vector<fs::path> protected_inputs = inputs;
   protected_inputs.push_back(trial);
   if (!config.source.empty()) protected_inputs.push_back(config.source);
+  if (config.analysis.dem) {
+    const auto& scene = config.analysis.dem_scene;
+    if (!scene.empty() && !dem::is_shipped_scene(scene)) protected_inputs.push_back(scene);
+    if (!config.analysis.dem_bed.empty()) protected_inputs.push_back(config.analysis.dem_bed);
+  }
   if (a.in.xray && !a.in.xray->source_path.empty()) {
     fs::path video =
         a.in.xray->source_path;  // relative to the trial's folder, as tracking reads it

@@ -27,10 +27,15 @@ namespace scincus::analysis {
 
 // [analysis]: what to run and what the trial may lack.
 struct AnalysisSettings {
-  bool rft = true;          // predict phase lags from RFT
-  bool dem = false;         // DEM predictions from a swimmer scene (dem_scene)
-  std::string dem_scene;    // swimmer scene TOML, relative paths from the configuration's folder
-  double dem_cycles = 2.0;  // cycles simulated after the swimmer's amplitude ramp
+  bool rft = true;   // predict phase lags from RFT
+  bool dem = false;  // DEM predictions from a swimmer scene (dem_scene)
+  // A swimmer scene TOML (relative paths from the configuration's folder) or a shipped scene's
+  // name; empty: the shipped sandfish_reduced (25 000 grains of 3 mm glass, the 12 cm body).
+  std::string dem_scene;
+  std::string dem_bed;        // a prepared bed file for dem_scene; empty: the scene's, or cached
+  bool dem_bed_cache = true;  // keep prepared beds (analysis::default_bed_cache_dir) for reuse
+  int dem_threads = 0;        // 0: all cores; the result is the same for any number
+  double dem_cycles = 2.0;    // cycles simulated after the swimmer's amplitude ramp
   // RFT medium: a TOML file, or a shipped medium's name (glass_3mm_dem, placeholder); empty: the
   // default, glass_3mm_dem (calibrated from scincus's own DEM).
   std::string medium_file;
@@ -47,7 +52,13 @@ struct AnalysisSettings {
   void visit(V& v) {
     v("rft", rft, "predict phase lags from resistive force theory");
     v("dem", dem, "predict phase lags from a DEM swimmer (dem_scene)");
-    v("dem_scene", dem_scene, "swimmer scene TOML for the DEM prediction");
+    v("dem_scene", dem_scene,
+      "swimmer scene TOML or shipped scene for the DEM prediction (empty: sandfish_reduced)");
+    v("dem_bed", dem_bed, "prepared bed file for dem_scene (empty: the scene's, or cached)");
+    v("dem_bed_cache", dem_bed_cache,
+      "keep prepared beds in $SCINCUS_CACHE_DIR, $XDG_CACHE_HOME/scincus or ~/.cache/scincus");
+    v("dem_threads", dem_threads, "DEM threads (0: all cores; results do not depend on it)",
+      core::Range{0, 1024});
     // At least one: the torque is averaged over whole cycles (analysis::periodic_part).
     v("dem_cycles", dem_cycles, "cycles the DEM swimmer runs after its ramp", core::Range{1, 100});
     v("medium_file", medium_file,
@@ -96,8 +107,9 @@ struct AnalysisConfig {
 AnalysisConfig load_analysis_config(const std::filesystem::path& path);
 
 // The checks load_analysis_config makes once the file is read, for a configuration changed after
-// loading (the Python module's keyword settings): analysis.dem_scene exists (a relative path is
-// resolved against scene_folder; empty: the working folder), each section validates. InputError.
+// loading (the Python module's keyword settings): analysis.dem_scene is a shipped scene or exists,
+// and so does analysis.dem_bed (relative paths are resolved against scene_folder; empty: the
+// working folder), each section validates. InputError.
 void check_analysis_config(AnalysisConfig& config, const std::filesystem::path& scene_folder = {});
 
 // The checks an [[electrodes]] entry gets: a channel, s_svl a finite position >= 0, side left or

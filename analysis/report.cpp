@@ -134,7 +134,10 @@ nlohmann::json analysis_summary(const TrialAnalysis& a, const AnalysisOutcome& o
     summary["dem"] = {{"eta", a.dem_model->eta},
                       {"v_x_m_s", a.dem_model->v_x_m_s},
                       {"scene", a.dem_model->scene},
-                      {"particles", a.dem_model->particles}};
+                      {"particles", a.dem_model->particles},
+                      {"bed_source", a.dem_model->bed_source},
+                      {"bed_file", a.dem_model->bed_file.string()},
+                      {"termination", std::string(core::to_string(a.dem_model->termination))}};
   }
   nlohmann::json hum = nlohmann::json::array();
   for (const auto& [channel, report] : a.hum) {
@@ -176,6 +179,11 @@ void write_analysis_html(const TrialAnalysis& a, const AnalysisConfig& config,
           ". Phase lag = (t_onset - t_max_convex) / T in cycles, wrapped to (-0.5, 0.5]."};
   for (const auto& what : outcome.warnings) html.summary.push_back("Warning: " + what);
   if (a.propulsion) html.summary.push_back("RFT prediction on the medium " + a.rft_medium + ".");
+  if (a.dem_model) {
+    html.summary.push_back(fmt::format("DEM prediction from {} ({} grains; bed: {}).",
+                                       a.dem_model->scene, a.dem_model->particles,
+                                       a.dem_model->bed_source));
+  }
   if (a.curvature_choice && a.curvature_choice->predictions > 0) {
     const auto& c = *a.curvature_choice;
     html.summary.push_back(fmt::format(

@@ -245,7 +245,11 @@ void AnalysisSteps::predict_with_dem_model() {
     skip("dem: body length or SVL unknown (set /meta or [analysis] body_length_m, svl_m)");
   } else {
     DemPredictionInput input;
-    input.scene = config.analysis.dem_scene;
+    const auto& settings = config.analysis;
+    input.scene = settings.dem_scene;
+    input.bed = settings.dem_bed;
+    if (settings.dem_bed_cache) input.bed_cache = default_bed_cache_dir();
+    input.threads = settings.dem_threads;
     input.a_over_lambda = a.wave->a_over_lambda.value;
     input.xi = core::waves_on_body(a.in.meta.body_length_m, a.wave->lambda_m.value,
                                    a.wave->a_over_lambda.value);
@@ -257,7 +261,19 @@ void AnalysisSteps::predict_with_dem_model() {
     input.curve_positions = config.analysis.rft_curve_positions;
     if (!a.electrodes.empty()) input.curve_side = a.electrodes.front().side;
     input.phase = config.phase;
+    // The shipped scene's head nears the end wall after about 2.5 cycles (its header says so).
+    if (settings.dem_scene.empty() && settings.dem_cycles > 2.0) {
+      warn(
+          fmt::format("dem: the default scene ({}) runs {} cycles after the first half; its "
+                      "swimmer nears the end wall after about 2, so the last cycles are slowed",
+                      kDefaultDemScene, settings.dem_cycles));
+    }
     a.dem_model = predict_with_dem(input);
+    if (!a.dem_model->bed_note.empty()) warn("dem: " + a.dem_model->bed_note);
+    if (a.dem_model->termination != core::Termination::converged) {
+      warn("dem: " + std::string(core::to_string(a.dem_model->termination)) + ": " +
+           a.dem_model->message);
+    }
     const std::string group = "/model/dem";
     out.ensure_group(group);
     out.write_attribute(group, "eta", a.dem_model->eta);
@@ -265,6 +281,10 @@ void AnalysisSteps::predict_with_dem_model() {
     out.write_attribute(group, "scene", a.dem_model->scene);
     out.write_attribute(group, "model_length_m", a.dem_model->model_length_m);
     out.write_attribute(group, "particles", double(a.dem_model->particles));
+    out.write_attribute(group, "bed_source", a.dem_model->bed_source);
+    out.write_attribute(group, "bed_file", a.dem_model->bed_file.string());
+    out.write_attribute(group, "termination",
+                        std::string(core::to_string(a.dem_model->termination)));
     core::write_field(out, group, a.dem_model->torque);
   }
 }

@@ -3,6 +3,7 @@
 // it. `scincus batch` must survive a corrupted trial. These run the real executable.
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>  // setenv: the bed cache folder for the child
 #include <fstream>
 #include <map>
 
@@ -343,20 +344,27 @@ TEST_F(AnalyzeEndToEnd, PooledSpeedVersusFrequencyHasEtaAsItsSlope) {
 
 TEST_F(AnalyzeEndToEnd, DemPredictionWhenTheConfigurationAsksForIt) {
   // The tiny sandfish scene (about 2000 grains) driven with the trial's fitted wave for one cycle:
-  // the swimmer must move forward (η > 0, the dem issue's must-hold) and its torque must yield a
-  // predicted lag per electrode in the comparison, the trial file and the figure's data.
+  // the swimmer must move forward (η > 0) and its torque must yield a predicted lag per electrode
+  // in the comparison, the trial file and the figure's data. Run twice with one bed cache: the
+  // first prepares and keeps the bed, the second reuses it and predicts the same lags to the bit.
   TempDir work;
   testing::write_file(
       work / "dem.toml",
-      "[analysis]\nsweep = false\ndem = true\ndem_cycles = 1.0\ndem_scene = " +
+      "[analysis]\nsweep = false\ndem = true\ndem_cycles = 1.0\ndem_threads = 1\ndem_scene = " +
           nlohmann::json(std::string(SCINCUS_SOURCE_DIR) + "/dem/scenes/tiny_sandfish.toml")
               .dump() +
           "\n");
-  const auto result = run_scincus("analyze " + testing::quoted(report() / "results.h5") +
-                                  " --config " + testing::quoted(work / "dem.toml") + " --out " +
-                                  testing::quoted(work / "r") + " --json");
-  ASSERT_EQ(result.exit_code, 0) << result.err;
-  const auto summary = nlohmann::json::parse(result.out);
+  ::setenv("SCINCUS_CACHE_DIR", (work / "cache").c_str(), 1);
+  auto analyze = [&](const std::string& out) {
+    const auto result = run_scincus("analyze " + testing::quoted(report() / "results.h5") +
+                                    " --config " + testing::quoted(work / "dem.toml") + " --out " +
+                                    testing::quoted(work / out) + " --json");
+    EXPECT_EQ(result.exit_code, 0) << result.err;
+    return nlohmann::json::parse(result.out);
+  };
+  const auto summary = analyze("r");
+  const auto again = analyze("r2");
+  ::unsetenv("SCINCUS_CACHE_DIR");
   ASSERT_TRUE(summary["dem"]["eta"].is_number()) << summary.dump();
   EXPECT_GT(summary["dem"]["eta"].get<double>(), 0.0);
   int predicted = 0;
@@ -367,17 +375,43 @@ TEST_F(AnalyzeEndToEnd, DemPredictionWhenTheConfigurationAsksForIt) {
   EXPECT_NE(testing::read_file(work / "r" / "figures" / "phase_lag_vs_position.gp")
                 .find("DEM prediction"),
             std::string::npos);
+  // The bed: prepared and kept under the cache folder, then read back from it.
+  EXPECT_EQ(summary["dem"]["bed_source"], "prepared, cached") << summary["dem"].dump();
+  EXPECT_EQ(again["dem"]["bed_source"], "cache") << again["dem"].dump();
+  const std::string bed = summary["dem"]["bed_file"].get<std::string>();
+  EXPECT_EQ(std::filesystem::path(bed).parent_path(), work / "cache" / "beds");
+  EXPECT_TRUE(std::filesystem::is_regular_file(bed));
+  EXPECT_EQ(again["dem"]["bed_file"], summary["dem"]["bed_file"]);
+  EXPECT_EQ(again["dem"]["eta"], summary["dem"]["eta"]);
+  for (std::size_t e = 0; e < summary["electrodes"].size(); ++e) {
+    EXPECT_EQ(again["electrodes"][e]["predicted_lag_dem"],
+              summary["electrodes"][e]["predicted_lag_dem"])
+        << e;
+  }
 }
 
 TEST_F(AnalyzeEndToEnd, DemWithoutASwimmerSceneIsAClearError) {
   TempDir work;
-  testing::write_file(work / "no_scene.toml", "[analysis]\ndem = true\n");
+  // A scene that is neither a file nor a shipped scene: named, with the shipped ones listed.
+  testing::write_file(work / "no_scene.toml",
+                      "[analysis]\ndem = true\ndem_scene = \"sandfish_huge\"\n");
   auto result = run_scincus("analyze " + testing::quoted(report() / "results.h5") + " --config " +
                             testing::quoted(work / "no_scene.toml") + " --out " +
                             testing::quoted(work / "r"));
   EXPECT_EQ(result.exit_code, 2);
   EXPECT_NE(result.err.find("analysis.dem_scene"), std::string::npos) << result.err;
   EXPECT_NE(result.err.find("no_scene.toml"), std::string::npos) << result.err;
+  EXPECT_NE(result.err.find("sandfish_reduced"), std::string::npos) << result.err;
+  // No scene is the shipped default (accepted), and a bed file that does not exist is named.
+  testing::write_file(work / "no_bed.toml",
+                      "[analysis]\ndem = true\ndem_bed = \"missing_bed.h5\"\n");
+  result =
+      run_scincus("analyze " + testing::quoted(report() / "results.h5") + " --config " +
+                  testing::quoted(work / "no_bed.toml") + " --out " + testing::quoted(work / "r"));
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_NE(result.err.find("analysis.dem_bed"), std::string::npos) << result.err;
+  EXPECT_NE(result.err.find("missing_bed.h5"), std::string::npos) << result.err;
+  EXPECT_EQ(result.err.find("analysis.dem_scene"), std::string::npos) << result.err;
   // A scene with a rod and no swimmer: named, and no output left behind.
   testing::write_file(work / "rod.toml", "[analysis]\ndem = true\ndem_scene = " +
                                              nlohmann::json(std::string(SCINCUS_SOURCE_DIR) +
