@@ -109,6 +109,7 @@ DemPrediction predict_with_dem(const DemPredictionInput& input) {
   auto lags = predict_lags_from_model(periodic_part(out.torque, input.f_hz), model, where);
   out.at_electrodes = std::move(lags.at_electrodes);
   out.along_body = std::move(lags.along_body);
+  out.spread = cycle_spread(out.torque, model, where);
   return out;
 }
 

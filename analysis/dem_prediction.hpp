@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/model_lags.hpp"
 #include "core/field.hpp"
 #include "core/side.hpp"
 #include "core/termination.hpp"
@@ -48,6 +49,8 @@ struct DemPrediction {
   core::Field torque;  // after the ramp, on the model body's arc length
   std::vector<neuromech::ElectrodeLags> at_electrodes;
   std::vector<neuromech::ElectrodeLags> along_body;  // for the figure's curve (SVL of the animal)
+  // The lags' standard errors from the simulated cycles one by one (analysis::cycle_spread).
+  ModelLagSpread spread;
 };
 
 // The shipped scene used when [analysis] dem_scene is empty.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/QR>
 
@@ -71,6 +72,58 @@ ModelLags predict_lags_from_model(const core::Field& torque, const core::BodyWav
   }
   out.along_body = neuromech::predict_phase_lags(torque, curvature, period, along, input.phase);
   for (auto& lags : out.along_body) lags.electrode.s_m *= animal_per_model;
+  return out;
+}
+
+double ModelLagSpread::largest_along_body() const {
+  double worst = std::numeric_limits<double>::quiet_NaN();
+  for (double se : along_body_se) {
+    if (std::isfinite(se) && !(se <= worst)) worst = se;
+  }
+  return worst;
+}
+
+ModelLagSpread cycle_spread(const core::Field& torque, const core::BodyWave& model,
+                            const ModelLagInput& input, int harmonics) {
+  ModelLagSpread out;
+  const double f_hz = model.f_hz();
+  const int n = torque.time_count();
+  if (n < 2 || !(f_hz > 0.0)) return out;
+  const double dt = (torque.times_s.back() - torque.times_s.front()) / double(n - 1);
+  std::vector<std::vector<double>> at(input.electrodes.size()),
+      along(input.curve_positions_model_m.size());
+  ModelLagInput one_cycle = input;
+  one_cycle.phase.bootstrap_resamples = 0;
+  for (int c = 0;; ++c) {
+    // Windows start a rounding error early, so that a sample at a window's start is in it.
+    const double t0 = torque.times_s.front() + c / f_hz - 1e-9 / f_hz;
+    const core::Field window = time_window(torque, t0, t0 + 1.0 / f_hz);
+    // A whole cycle as periodic_part counts one: one sample interval short of it is one.
+    const int m = window.time_count();
+    if (m < 2 || double(m) * dt * f_hz < 1.0 - 1.0 / double(m)) break;
+    ++out.cycles;
+    const auto lags =
+        predict_lags_from_model(periodic_part(window, f_hz, harmonics), model, one_cycle);
+    auto collect = [](const std::vector<neuromech::ElectrodeLags>& from,
+                      std::vector<std::vector<double>>& into) {
+      for (std::size_t k = 0; k < from.size() && k < into.size(); ++k) {
+        if (from[k].onset_lag.n > 0) into[k].push_back(from[k].onset_lag.mean);
+      }
+    };
+    collect(lags.at_electrodes, at);
+    collect(lags.along_body, along);
+  }
+  auto standard_errors = [](const std::vector<std::vector<double>>& lags) {
+    std::vector<double> se;
+    for (const auto& cycles : lags) {
+      const auto spread = neuromech::circular_stats(cycles);
+      se.push_back(spread.n > 1 ? spread.sd / std::sqrt(double(spread.n))
+                                : std::numeric_limits<double>::quiet_NaN());
+    }
+    return se;
+  };
+  out.at_electrodes_se = standard_errors(at);
+  out.along_body_se = standard_errors(along);
   return out;
 }
 

@@ -43,4 +43,17 @@ core::Field periodic_part(const core::Field& field, double f_hz, int harmonics =
 ModelLags predict_lags_from_model(const core::Field& torque, const core::BodyWave& model,
                                   const ModelLagInput& input);
 
+// How far a noisy model's predicted lags are from settled: the record cut into whole cycles from
+// its first time (a last part short of a cycle left out), each cycle's own periodic part giving its
+// own lags, and at each electrode and curve position SE = circular SD over the cycles / √(cycles)
+// (NaN where fewer than two cycles give a lag). Index-aligned with ModelLags::at_electrodes and
+// along_body.
+struct ModelLagSpread {
+  int cycles = 0;
+  std::vector<double> at_electrodes_se, along_body_se;  // cycles
+  double largest_along_body() const;                    // NaN when none is finite
+};
+ModelLagSpread cycle_spread(const core::Field& torque, const core::BodyWave& model,
+                            const ModelLagInput& input, int harmonics = 3);
+
 }  // namespace scincus::analysis

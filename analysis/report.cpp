@@ -18,6 +18,21 @@ std::string side_name(core::Side side) {
   return std::string(core::to_string(side));
 }
 
+namespace {
+
+// The DEM-predicted lag's standard error at an electrode (by channel); null without one.
+nlohmann::json dem_se(const TrialAnalysis& a, int channel) {
+  if (!a.dem_model) return nlohmann::json();
+  const auto& at = a.dem_model->at_electrodes;
+  const auto& se = a.dem_model->spread.at_electrodes_se;
+  for (std::size_t k = 0; k < at.size() && k < se.size(); ++k) {
+    if (at[k].electrode.channel == channel) return number_or_null(se[k]);
+  }
+  return nlohmann::json();
+}
+
+}  // namespace
+
 report::HtmlTable write_analysis_tables(const TrialAnalysis& a,
                                         const std::filesystem::path& folder) {
   if (a.wave) {
@@ -114,6 +129,7 @@ nlohmann::json analysis_summary(const TrialAnalysis& a, const AnalysisOutcome& o
           row.predicted_rft ? nlohmann::json(*row.predicted_rft) : nlohmann::json()},
          {"predicted_lag_dem",
           row.predicted_dem ? nlohmann::json(*row.predicted_dem) : nlohmann::json()},
+         {"predicted_lag_dem_se", dem_se(a, a.measured[e].electrode.channel)},
          {"note", a.measured[e].note}});
   }
   summary["trial"] = a.source;
@@ -131,13 +147,16 @@ nlohmann::json analysis_summary(const TrialAnalysis& a, const AnalysisOutcome& o
                       {"medium", a.rft_medium}};
   }
   if (a.dem_model) {
-    summary["dem"] = {{"eta", a.dem_model->eta},
-                      {"v_x_m_s", a.dem_model->v_x_m_s},
-                      {"scene", a.dem_model->scene},
-                      {"particles", a.dem_model->particles},
-                      {"bed_source", a.dem_model->bed_source},
-                      {"bed_file", a.dem_model->bed_file.string()},
-                      {"termination", std::string(core::to_string(a.dem_model->termination))}};
+    summary["dem"] = {
+        {"eta", a.dem_model->eta},
+        {"v_x_m_s", a.dem_model->v_x_m_s},
+        {"scene", a.dem_model->scene},
+        {"particles", a.dem_model->particles},
+        {"bed_source", a.dem_model->bed_source},
+        {"bed_file", a.dem_model->bed_file.string()},
+        {"termination", std::string(core::to_string(a.dem_model->termination))},
+        {"cycles", a.dem_model->spread.cycles},
+        {"lag_se_max_along_body", number_or_null(a.dem_model->spread.largest_along_body())}};
   }
   nlohmann::json hum = nlohmann::json::array();
   for (const auto& [channel, report] : a.hum) {

@@ -270,6 +270,16 @@ void AnalysisSteps::predict_with_dem_model() {
     }
     a.dem_model = predict_with_dem(input);
     if (!a.dem_model->bed_note.empty()) warn("dem: " + a.dem_model->bed_note);
+    // The settledness a prediction should have before it is compared with measured lags.
+    constexpr double kLagSeLimit = 0.03;  // cycles
+    const double se = a.dem_model->spread.largest_along_body();
+    if (!(se <= kLagSeLimit)) {
+      warn(fmt::format(
+          "dem: the predicted lag's standard error from the {} simulated cycles reaches {} "
+          "cycles along the body (above {}): more dem_cycles, or a larger scene, would settle it",
+          a.dem_model->spread.cycles, std::isfinite(se) ? fmt::format("{:.3f}", se) : "n/a",
+          kLagSeLimit));
+    }
     if (a.dem_model->termination != core::Termination::converged) {
       warn("dem: " + std::string(core::to_string(a.dem_model->termination)) + ": " +
            a.dem_model->message);
@@ -285,6 +295,9 @@ void AnalysisSteps::predict_with_dem_model() {
     out.write_attribute(group, "bed_file", a.dem_model->bed_file.string());
     out.write_attribute(group, "termination",
                         std::string(core::to_string(a.dem_model->termination)));
+    out.write_attribute(group, "cycles", double(a.dem_model->spread.cycles));
+    out.write_attribute(group, "lag_se_max_along_body",
+                        a.dem_model->spread.largest_along_body());
     core::write_field(out, group, a.dem_model->torque);
   }
 }

@@ -383,6 +383,12 @@ TEST_F(AnalyzeEndToEnd, DemPredictionWhenTheConfigurationAsksForIt) {
   EXPECT_TRUE(std::filesystem::is_regular_file(bed));
   EXPECT_EQ(again["dem"]["bed_file"], summary["dem"]["bed_file"]);
   EXPECT_EQ(again["dem"]["eta"], summary["dem"]["eta"]);
+  // One simulated cycle gives no standard error of the lags: said, not left blank silently.
+  EXPECT_EQ(summary["dem"]["cycles"], 1) << summary["dem"].dump();
+  EXPECT_TRUE(summary["dem"]["lag_se_max_along_body"].is_null());
+  EXPECT_TRUE(summary["electrodes"][0]["predicted_lag_dem_se"].is_null());
+  EXPECT_NE(summary["warnings"].dump().find("standard error"), std::string::npos)
+      << summary["warnings"].dump();
   for (std::size_t e = 0; e < summary["electrodes"].size(); ++e) {
     EXPECT_EQ(again["electrodes"][e]["predicted_lag_dem"],
               summary["electrodes"][e]["predicted_lag_dem"])

@@ -83,6 +83,50 @@ TEST(TimeWindow, KeepsTheRowsFromT0UpToButNotIncludingT1) {
   EXPECT_EQ(time_window(field, 1.0, 2.0).time_count(), 0);   // after the record
 }
 
+// cycle_spread against lags the test sets: cycle c of a clean travelling torque is shifted by a
+// known δ_c cycles, so each cycle's own onset moves by δ_c and the SE over cycles is the spread of
+// the δ_c over √cycles; unshifted cycles give an SE of zero, and one cycle gives none.
+TEST(CycleSpread, IsTheSpreadOfTheCyclesOwnLagsOverRootCycles) {
+  const std::vector<double> shifts = {0.02, -0.02, 0.01, -0.01, 0.0, 0.0};
+  auto shifted = [&](const std::vector<double>& by) {
+    core::Field field = torque(double(by.size()), false);
+    for (int i = 0; i < field.time_count(); ++i) {
+      const int c = std::min(int(by.size()) - 1, int(field.times_s[std::size_t(i)] * kF));
+      for (int j = 0; j < field.position_count(); ++j) {
+        const double u =
+            core::kTwoPi * (kF * field.times_s[std::size_t(i)] -
+                            field.positions_s_m[std::size_t(j)] / kLength - by[std::size_t(c)]);
+        field.values(i, j) = std::sin(u) + 0.3 * std::cos(2 * u);
+      }
+    }
+    return field;
+  };
+  const core::BodyWave model(kLength, 0.2, 1.0, kF);
+  ModelLagInput where;
+  where.animal_length_m = kLength;
+  where.svl_m = 0.6 * kLength;
+  where.phase.bootstrap_resamples = 0;
+  for (double s : {0.3, 0.5, 0.7}) where.curve_positions_model_m.push_back(s * kLength);
+  where.electrodes = {{0, "e0", 0.5, 0.4 * kLength, core::Side::left}};
+
+  const auto spread = cycle_spread(shifted(shifts), model, where);
+  EXPECT_EQ(spread.cycles, 6);
+  ASSERT_EQ(spread.along_body_se.size(), 3u);
+  ASSERT_EQ(spread.at_electrodes_se.size(), 1u);
+  // Each cycle's lag is its unshifted lag plus δ_c: the circular SD of the δ_c, over √6.
+  const double expected = neuromech::circular_stats(shifts).sd / std::sqrt(6.0);
+  for (double se : spread.along_body_se) EXPECT_NEAR(se, expected, 0.1 * expected);
+  EXPECT_NEAR(spread.at_electrodes_se[0], expected, 0.1 * expected);
+  EXPECT_NEAR(spread.largest_along_body(), expected, 0.1 * expected);
+
+  const auto steady = cycle_spread(shifted(std::vector<double>(6, 0.0)), model, where);
+  for (double se : steady.along_body_se) EXPECT_LT(se, 1e-6);
+  const auto one = cycle_spread(shifted({0.0}), model, where);
+  EXPECT_EQ(one.cycles, 1);
+  for (double se : one.along_body_se) EXPECT_TRUE(std::isnan(se));
+  EXPECT_TRUE(std::isnan(one.largest_along_body()));
+}
+
 TEST(PeriodicPart, ARecordShorterThanACycleIsRefused) {
   EXPECT_THROW(periodic_part(torque(0.8, false), kF), core::InputError);
   EXPECT_NO_THROW(periodic_part(torque(1.0, false), kF));
