@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "core/thread_scratch.hpp"
 #include "emg/edge_refinement.hpp"
 #include "emg/envelope.hpp"
 #include "emg/filters.hpp"
@@ -17,6 +18,14 @@
 
 namespace scincus::emg {
 namespace {
+
+// Buffers of highband_power and of edge refinement, one set per thread (core/thread_scratch.hpp).
+struct HighbandScratch {
+  std::vector<double> segment;
+};
+struct EdgeScratch {
+  std::vector<double> segment;
+};
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -228,7 +237,7 @@ std::vector<Interval> bonato_intervals(const std::vector<double>& x, double sigm
 double highband_power(const std::vector<double>& x, std::size_t start, std::size_t end,
                       const Sos& highpass, std::size_t lead) {
   const std::size_t from = start > lead ? start - lead : 0;
-  thread_local std::vector<double> segment;
+  std::vector<double>& segment = core::thread_scratch<HighbandScratch>().segment;
   segment.assign(x.begin() + std::ptrdiff_t(from), x.begin() + std::ptrdiff_t(end));
   sosfilt(highpass, segment);
   double ss = 0.0;
@@ -272,7 +281,7 @@ void refine_intervals(std::vector<Interval>& intervals, std::vector<BurstFlags>&
   const bool passes = one_sided.conditioned && one_sided.band && one_sided.rises;
   // Lead-in of each pass: the start-up transient down to 1 % in amplitude (1e-4 in power).
   const std::size_t lead = passes ? std::size_t(settling_samples(*one_sided.band, 1e-2)) : 0;
-  thread_local std::vector<double> segment;
+  std::vector<double>& segment = core::thread_scratch<EdgeScratch>().segment;
   // The samples [lo, hi) of the signal an edge is read on.
   auto window = [&](std::size_t lo, std::size_t hi, PassDirection direction) {
     if (!passes) return std::span<const double>(filtered.data() + lo, hi - lo);

@@ -3,8 +3,25 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
+
+#include "core/thread_scratch.hpp"
 
 namespace scincus::emg {
+namespace {
+
+// Each function's buffers, one set per thread (core/thread_scratch.hpp).
+struct ChangePointScratch {
+  std::vector<double> prefix_sq;
+};
+struct RampScratch {
+  std::vector<double> sq, prefix, block_sq, score, u;
+};
+struct PassScratch {
+  std::vector<double> segment;
+};
+
+}  // namespace
 
 std::size_t variance_change_point(std::span<const double> x, double sigma0_sq, bool rest_first,
                                   bool& at_bound, std::size_t block) {
@@ -12,7 +29,7 @@ std::size_t variance_change_point(std::span<const double> x, double sigma0_sq, b
   const std::size_t n = x.size();
   if (n <= 4 || !(sigma0_sq > 0)) return no_change_point;
   block = std::max<std::size_t>(1, block);
-  thread_local std::vector<double> prefix_sq;
+  std::vector<double>& prefix_sq = core::thread_scratch<ChangePointScratch>().prefix_sq;
   prefix_sq.assign(n + 1, 0.0);
   for (std::size_t i = 0; i < n; ++i) prefix_sq[i + 1] = prefix_sq[i] + x[i] * x[i];
   const double log_s0 = std::log(sigma0_sq);
@@ -85,7 +102,9 @@ std::size_t ramp_start(std::span<const double> x, double sigma0_sq, bool rest_fi
     return step_k;
   }
   // Squares in onset orientation (rest first; an offset's window is read backwards).
-  thread_local std::vector<double> sq, prefix, block_sq, score;
+  RampScratch& work = core::thread_scratch<RampScratch>();
+  std::vector<double>&sq = work.sq, &prefix = work.prefix, &block_sq = work.block_sq,
+  &score = work.score;
   sq.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const double v = rest_first ? x[i] : x[n - 1 - i];
@@ -152,7 +171,7 @@ std::size_t ramp_start(std::span<const double> x, double sigma0_sq, bool rest_fi
     const auto& profile = model.profile[best_rise];
     const std::size_t span = profile.size();
     // One rise: the log terms are the same for every start and drop out of the comparison.
-    thread_local std::vector<double> u;
+    std::vector<double>& u = work.u;
     u.resize(span);
     for (std::size_t j = 0; j < span; ++j) u[j] = u_of(profile[j]);
     const std::size_t lo = std::max<std::size_t>(2, best_k > b ? best_k - b + 1 : 0);
@@ -193,7 +212,7 @@ std::vector<double> power_response(const Sos& sos, double fraction) {
 void one_sided_pass(std::span<const double> conditioned, std::size_t lo, std::size_t hi,
                     const Sos& sos, std::size_t lead, PassDirection direction,
                     std::vector<double>& out) {
-  thread_local std::vector<double> segment;
+  std::vector<double>& segment = core::thread_scratch<PassScratch>().segment;
   const std::size_t n = conditioned.size();
   hi = std::min(hi, n);
   lo = std::min(lo, hi);

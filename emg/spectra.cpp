@@ -10,6 +10,7 @@
 
 #include <fftw3.h>
 
+#include "core/thread_scratch.hpp"
 #include "core/units.hpp"
 
 namespace scincus::emg {
@@ -42,9 +43,14 @@ struct R2c {
   R2c& operator=(const R2c&) = delete;
 };
 
-// One plan per transform size and thread, made once (planning costs more than a small transform).
+// One plan per transform size and thread, made once (planning costs more than a small transform;
+// core/thread_scratch.hpp).
+struct PlanCache {
+  std::map<int, std::unique_ptr<R2c>> plans;
+};
+
 R2c& r2c_plan(int n) {
-  thread_local std::map<int, std::unique_ptr<R2c>> plans;
+  auto& plans = core::thread_scratch<PlanCache>().plans;
   auto& plan = plans[n];
   if (!plan) plan = std::make_unique<R2c>(n);
   return *plan;

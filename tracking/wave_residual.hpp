@@ -7,6 +7,7 @@
 
 #include <ceres/ceres.h>
 
+#include "core/thread_scratch.hpp"
 #include "core/units.hpp"
 
 namespace scincus::tracking {
@@ -90,7 +91,7 @@ class ProjectedFrameWaveResidual final : public ceres::CostFunction {
   double offset(const double* p) const {
     std::vector<double> r0(X_.size());
     for (std::size_t i = 0; i < X_.size(); ++i) r0[i] = p[0] * std::sin(phase(p, i)) - Y_[i];
-    return best_offset(r0);
+    return best_offset(r0, scratch());
   }
 
   bool Evaluate(double const* const* parameters, double* residuals,
@@ -99,8 +100,8 @@ class ProjectedFrameWaveResidual final : public ceres::CostFunction {
     const double A = p[0], lambda = p[1];
     const double dX = -core::kTwoPi / (lambda * lambda);
     const std::size_t n = X_.size();
-    // Per-thread scratch: Ceres evaluates the 500 frames many times per solve.
-    thread_local std::vector<double> r0, J, scale;
+    Scratch& work = scratch();
+    std::vector<double>&r0 = work.r0, &J = work.J, &scale = work.scale;
     r0.resize(n);
     J.resize(jacobians && jacobians[0] ? 4 * n : 0);
     scale.assign(n, 1.0);
@@ -114,8 +115,8 @@ class ProjectedFrameWaveResidual final : public ceres::CostFunction {
       J[4 * i + 2] = A * c * core::kTwoPi * t_;
       J[4 * i + 3] = A * c;
     }
-    thread_local std::vector<double> rho_at_offset;
-    const double offset_value = best_offset(r0, &rho_at_offset);
+    std::vector<double>& rho_at_offset = work.rho_at_offset;
+    const double offset_value = best_offset(r0, work, &rho_at_offset);
     const bool have_rho = !rho_at_offset.empty();
     double mean_J[4] = {0, 0, 0, 0}, omega_sum = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
@@ -153,6 +154,12 @@ class ProjectedFrameWaveResidual final : public ceres::CostFunction {
   }
 
  private:
+  // Scratch of Evaluate and best_offset, one set per thread (Ceres evaluates the 500 frames many
+  // times per solve, possibly from several threads; core/thread_scratch.hpp).
+  struct Scratch {
+    std::vector<double> r0, J, scale, rho_at_offset, rho_mean, sorted;
+  };
+  static Scratch& scratch() { return core::thread_scratch<Scratch>(); }
   double phase(const double* p, std::size_t i) const {
     return core::kTwoPi * (X_[i] / p[1] + p[2] * t_) + p[3];
   }
@@ -163,7 +170,8 @@ class ProjectedFrameWaveResidual final : public ceres::CostFunction {
   // inlying for Huber, the usual case near the solution), the mean is a stationary point of the
   // convex cost and so its minimizer; rho_at_c (if given) then holds ρ at every r0_i + c, so the
   // caller need not evaluate the loss again, and is left empty otherwise.
-  double best_offset(const std::vector<double>& r0, std::vector<double>* rho_at_c = nullptr) const {
+  double best_offset(const std::vector<double>& r0, Scratch& work,
+                     std::vector<double>* rho_at_c = nullptr) const {
     if (rho_at_c) rho_at_c->clear();
     if (r0.empty()) return 0.0;
     double c = 0.0;
@@ -171,7 +179,7 @@ class ProjectedFrameWaveResidual final : public ceres::CostFunction {
     c /= double(r0.size());
     if (!loss_) return c;
     {
-      thread_local std::vector<double> rho_mean;
+      std::vector<double>& rho_mean = work.rho_mean;
       rho_mean.resize(3 * r0.size());
       bool quadratic = true;
       for (std::size_t i = 0; i < r0.size() && quadratic; ++i) {
@@ -185,7 +193,7 @@ class ProjectedFrameWaveResidual final : public ceres::CostFunction {
         return c;
       }
     }
-    thread_local std::vector<double> sorted;
+    std::vector<double>& sorted = work.sorted;
     sorted.assign(r0.begin(), r0.end());
     std::nth_element(sorted.begin(), sorted.begin() + std::ptrdiff_t(sorted.size() / 2),
                      sorted.end());
