@@ -1,8 +1,9 @@
 // Accuracy and comparison driver behind docs/rft_model.md.
 //   rft_accuracy convergence   error of η and of the phase lag at 0.7 SVL against elements × phases
 //                              (recoil on, default body), with the time per solve
-//   rft_accuracy compare       the placeholder's and the DEM-calibrated (reduced-bed) medium's
-//                              numbers beside the seed's (docs/REFERENCE.md §3), as markdown tables
+//   rft_accuracy compare       the placeholder's, the shipped glass_3mm_dem's and the reduced-bed
+//                              DEM medium's numbers beside the seed's (docs/REFERENCE.md §3), as
+//                              markdown tables
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -143,13 +144,14 @@ void compare_medium(const Medium& m) {
   }
 }
 
-// Placeholder and the DEM-calibrated (reduced-bed) medium beside the seed's numbers. Nothing is
-// tuned: the media come from rft_model/media/ as shipped.
+// The placeholder, the shipped DEM-calibrated glass_3mm_dem and the earlier reduced-bed DEM medium
+// beside the seed's numbers. Nothing is tuned: the media are the shipped ones.
 int compare(const std::string& source_dir) {
   std::printf(
       "# defaults: 32 elements x 2 Gauss points, 64 phases; sweeps A/lambda 0.05-0.6 in 56 "
       "steps, peak from the parabola through the largest speed and its neighbours\n");
   compare_medium(placeholder_medium());
+  compare_medium(glass_3mm_dem_medium());
   compare_medium(load_medium(source_dir + "/rft_model/media/dem_glass_3mm_reduced.toml"));
   return 0;
 }
