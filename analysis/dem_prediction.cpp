@@ -16,12 +16,6 @@
 namespace scincus::analysis {
 namespace {
 
-dem::Scene load_dem_scene(const std::string& scene) {
-  const std::string name = scene.empty() ? kDefaultDemScene : scene;
-  return dem::is_shipped_scene(name) ? dem::shipped_scene(name, "analysis.dem_scene")
-                                     : dem::load_scene(name);
-}
-
 // A bed the scene does not name: prepared (with no body in the box, as dem::bed_scene), and kept
 // in input.bed_cache when one is given.
 dem::Particles generated_bed(const dem::Scene& scene, const DemPredictionInput& input,
@@ -54,7 +48,8 @@ std::filesystem::path default_bed_cache_dir() {
 }
 
 DemPrediction predict_with_dem(const DemPredictionInput& input) {
-  dem::Scene scene = load_dem_scene(input.scene);
+  dem::Scene scene =
+      dem::load_scene_or_shipped(input.scene.empty() ? kDefaultDemScene : input.scene);
   const std::string scene_name = scene.file.string();
   if (!scene.swimmer) {
     throw core::InputError(scene_name, "[swimmer]", "missing",

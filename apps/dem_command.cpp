@@ -13,6 +13,7 @@
 #include "core/progress.hpp"
 #include "dem/bed.hpp"
 #include "dem/scene.hpp"
+#include "dem/shipped_scenes.hpp"
 #include "dem/simulation.hpp"
 
 namespace scincus::apps {
@@ -49,7 +50,7 @@ nlohmann::json vec_json(const dem::Vec3& v) {
 
 void run_prepare(const DemArguments& a) {
   if (a.json) core::Progress::set_enabled_override(0);
-  const dem::Scene scene = dem::load_scene(a.scene);
+  const dem::Scene scene = dem::load_scene_or_shipped(a.scene);
   const auto result = dem::prepare_bed(scene, dem::generate_grains(scene), a.threads);
   dem::write_bed(a.out, result.grains, scene, result.packing_fraction);
   const double area = scene.container.size_m[0] * scene.container.size_m[1];
@@ -81,7 +82,7 @@ void run_prepare(const DemArguments& a) {
 
 void run_run(const DemArguments& a) {
   if (a.json) core::Progress::set_enabled_override(0);
-  const dem::Scene scene = dem::load_scene(a.scene);
+  const dem::Scene scene = dem::load_scene_or_shipped(a.scene);
   dem::RunOptions options;
   options.bed = a.bed;
   if (a.steps >= 0) options.steps = a.steps;
@@ -147,7 +148,7 @@ void run_calibrate(const DemArguments& a) {
   if (a.json) core::Progress::set_enabled_override(0);
   const auto angles = parse_list(a.angles, "--angles-deg");
   const auto depths = parse_list(a.depths, "--depths-m");
-  const dem::Scene scene = dem::load_scene(a.scene);
+  const dem::Scene scene = dem::load_scene_or_shipped(a.scene);
   dem::RunOptions options;
   options.bed = a.bed;
   options.threads = a.threads;
@@ -186,7 +187,10 @@ void add_dem_command(CLI::App& app) {
 
   auto prepare_args = std::make_shared<DemArguments>();
   auto* prepare = dem->add_subcommand("prepare", "Insert, settle (and tap) a bed; save it");
-  prepare->add_option("scene", prepare_args->scene, "Scene file (TOML)")->required();
+  prepare
+      ->add_option("scene", prepare_args->scene,
+                   "Scene file (TOML) or shipped scene (sandfish_reduced)")
+      ->required();
   prepare->add_option("--out", prepare_args->out, "Bed file to write (HDF5)")->required();
   prepare->add_option("--threads", prepare_args->threads, "OpenMP threads (default: all)");
   prepare->add_flag("--json", prepare_args->json, "Print the result as JSON");
@@ -194,7 +198,8 @@ void add_dem_command(CLI::App& app) {
 
   auto run_args = std::make_shared<DemArguments>();
   auto* run = dem->add_subcommand("run", "Run a scene; write the run file (HDF5)");
-  run->add_option("scene", run_args->scene, "Scene file (TOML)")->required();
+  run->add_option("scene", run_args->scene, "Scene file (TOML) or shipped scene (sandfish_reduced)")
+      ->required();
   run->add_option("--bed", run_args->bed, "Prepared bed file (overrides the scene's bed)");
   run->add_option("--out", run_args->out, "Run file to write (HDF5)")->required();
   run->add_option("--threads", run_args->threads, "OpenMP threads (default: scene or all)");

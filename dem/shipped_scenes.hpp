@@ -15,5 +15,8 @@ bool is_shipped_scene(const std::string& name);
 // Parsed and validated as load_scene does a file; its source reads "shipped scene NAME".
 // InputError naming `field` and listing the shipped names for an unknown one.
 Scene shipped_scene(const std::string& name, const std::string& field = "scene");
+// A scene file, or a shipped scene by name where no file of that name exists: what the command
+// line, the Python module and analyze accept as a scene.
+Scene load_scene_or_shipped(const std::string& file_or_name);
 
 }  // namespace scincus::dem

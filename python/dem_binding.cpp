@@ -6,6 +6,7 @@
 #include <string>
 
 #include "dem/scene.hpp"
+#include "dem/shipped_scenes.hpp"
 #include "dem/simulation.hpp"
 #include "python/bindings.hpp"
 
@@ -30,7 +31,7 @@ dem::Scene scene_from(const py::object& scene) {
   if (py::isinstance<py::str>(scene)) {
     const auto text = scene.cast<std::string>();
     if (text.find('\n') != std::string::npos) return dem::parse_scene(text, "<scene text>");
-    return dem::load_scene(text);
+    return dem::load_scene_or_shipped(text);
   }
   return dem::load_scene(py::str(scene).cast<std::string>());
 }

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "core/hdf5_file.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace scincus::testing {
@@ -96,6 +97,28 @@ TEST(DemCommand, UnknownKeyIsNamedWithItsLine) {
   const std::string scene = write_micro(dir, "", "timestep = 1e-6\n");
   expect_input_error("dem run '" + scene + "'", {"run.timestep", "line", "unknown key"},
                      dir / "run.h5");
+}
+
+TEST(DemCommand, AShippedSceneIsTakenByName) {
+  // The shipped scene, run for no steps on a bed of one column of 12 grains 3.6 cm high (its own
+  // 25 000 grains would take minutes to settle), and an unknown name, which is a missing file.
+  TempDir dir;
+  {
+    std::ofstream bed(dir / "small.csv");
+    bed << "x,y,z,r\n";
+    for (int k = 0; k < 12; ++k) bed << "0.01,0.01," << 0.0015 + 0.00301 * k << ",0.0015\n";
+  }
+  const auto r = run_scincus("dem run sandfish_reduced --steps 0 --bed '" +
+                             (dir / "small.csv").string() + "' --out '" +
+                             (dir / "run.h5").string() + "' --json");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const auto summary = nlohmann::json::parse(r.out);
+  EXPECT_EQ(summary["particles"], 12) << r.out;
+  // The run file records the shipped scene's settings: its 50-segment, 12 cm body.
+  const core::Hdf5File file(dir / "run.h5", core::Hdf5File::Mode::read);
+  EXPECT_EQ(file.read_double_attribute("/dem/settings/swimmer", "segments"), 50.0);
+  EXPECT_EQ(file.read_double_attribute("/dem/settings/swimmer", "length_m"), 0.12);
+  expect_input_error("dem run sandfish_huge", {"sandfish_huge"}, dir / "run2.h5");
 }
 
 TEST(DemCommand, MissingSpeciesIsRefused) {
