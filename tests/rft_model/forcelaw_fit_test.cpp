@@ -209,19 +209,25 @@ TEST(ForceLawFit, DepthColumnSetsReferenceDepthAndScales) {
   EXPECT_LT(fit.rms_residual_pa, 1e-6 * truth.c_s);
 }
 
-// The shipped DEM medium is the fit of its checked-in drag table (change detector for the file:
-// refitting bench/rft_model/dem_calibration/drag_glass_7p6cm_side.csv must give its coefficients).
-TEST(ForceLawFit, Glass3mmDemMediumReproducesItsFit) {
-  const Medium m = load_medium(testing::source_dir() / "rft_model/media/glass_3mm_dem.toml");
+// A medium file is the fit of its checked-in drag table (change detector for both files).
+void expect_medium_is_fit_of(const std::string& medium, const std::string& table) {
+  const Medium m = load_medium(testing::source_dir() / medium);
   const ForceLawFit fit =
-      fit_force_law(read_drag_table(testing::source_dir() /
-                                    "bench/rft_model/dem_calibration/drag_glass_7p6cm_side.csv"),
-                    ForceLaw::seed);
-  EXPECT_NEAR(fit.medium.c_s, m.c_s, 1e-6 * m.c_s);
-  EXPECT_NEAR(fit.medium.c_f, m.c_f, 1e-6 * m.c_s);
-  EXPECT_NEAR(fit.medium.c_l, m.c_l, 1e-6 * m.c_s);
-  EXPECT_NEAR(fit.medium.gamma, m.gamma, 1e-6 * m.gamma);
-  EXPECT_NEAR(fit.medium.reference_depth_m, m.reference_depth_m, 1e-12);
+      fit_force_law(read_drag_table(testing::source_dir() / table), ForceLaw::seed);
+  EXPECT_NEAR(fit.medium.c_s, m.c_s, 1e-6 * m.c_s) << medium;
+  EXPECT_NEAR(fit.medium.c_f, m.c_f, 1e-6 * m.c_s) << medium;
+  EXPECT_NEAR(fit.medium.c_l, m.c_l, 1e-6 * m.c_s) << medium;
+  EXPECT_NEAR(fit.medium.gamma, m.gamma, 1e-6 * m.gamma) << medium;
+  EXPECT_NEAR(fit.medium.reference_depth_m, m.reference_depth_m, 1e-12) << medium;
+}
+
+// The shipped DEM medium refits from bench/rft_model/dem_calibration/drag_glass_7p6cm_side.csv,
+// and the three-bed fit beside it from the three beds' averaged side table.
+TEST(ForceLawFit, Glass3mmDemMediumReproducesItsFit) {
+  expect_medium_is_fit_of("rft_model/media/glass_3mm_dem.toml",
+                          "bench/rft_model/dem_calibration/drag_glass_7p6cm_side.csv");
+  expect_medium_is_fit_of("bench/rft_model/dem_calibration/glass_3mm_dem_three_beds.toml",
+                          "bench/rft_model/dem_calibration/drag_glass_7p6cm_side_three_beds.csv");
 }
 
 TEST(DragTable, BadRowsNameLineAndColumn) {
