@@ -200,6 +200,9 @@ class Engine {
 
   // Neighbour list: half list in CSR form (row i holds j > i, ascending).
   std::vector<int> row_start_, pair_j_;
+  // Per row, the listed pairs already touching at the build: the expensive ones, which the block
+  // boundaries balance (build_blocks).
+  std::vector<int> row_touching_;
   std::vector<double> x0_, y0_, z0_;
   std::vector<int> cell_of_, cell_start_, cell_order_;
   double cell_size_ = 0.0;

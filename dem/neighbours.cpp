@@ -9,6 +9,8 @@
 #include <utility>
 #include <vector>
 
+#include <omp.h>
+
 #include "dem/engine.hpp"
 #include "dem/engine_internal.hpp"
 
@@ -108,41 +110,63 @@ void Engine::build_neighbours() {
   const double* y = p_.y.data();
   const double* z = p_.z.data();
   const double* r = p_.radius.data();
+  // The rows, in parallel: each thread lists the rows of its contiguous share of grains into its
+  // own buffer, then the buffers are laid end to end in thread order, so the list is the same for
+  // any number of threads (a serial search was the longest serial phase of a settling bed).
   row_start_.assign(n + 1, 0);
-  pair_j_.clear();
-  std::vector<int> candidates;
-  for (int i = 0; i < n; ++i) {
-    const int c = cell_of_[i];
-    const int cx = c % cells_[0], cy = (c / cells_[0]) % cells_[1],
-              cz = c / (cells_[0] * cells_[1]);
-    candidates.clear();
-    for (int dz = -1; dz <= 1; ++dz) {
-      const int z2 = cz + dz;
-      if (z2 < 0 || z2 >= cells_[2]) continue;
-      for (int dy = -1; dy <= 1; ++dy) {
-        const int y2 = cy + dy;
-        if (y2 < 0 || y2 >= cells_[1]) continue;
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int x2 = cx + dx;
-          if (x2 < 0 || x2 >= cells_[0]) continue;
-          const int cell = (z2 * cells_[1] + y2) * cells_[0] + x2;
-          for (int s = cell_start_[cell]; s < cell_start_[cell + 1]; ++s) {
-            const int j = cell_order_[s];
-            if (j <= i) continue;
-            const double ddx = x[j] - x[i], ddy = y[j] - y[i], ddz = z[j] - z[i];
-            const double reach = r[i] + r[j] + skin;
-            if (ddx * ddx + ddy * ddy + ddz * ddz < reach * reach) candidates.push_back(j);
+  row_touching_.assign(n, 0);
+  std::vector<std::vector<int>> rows_of(static_cast<std::size_t>(threads_));
+  std::vector<int> row_length(n, 0);
+#pragma omp parallel num_threads(threads_)
+  {
+    const auto [first, last] = thread_range(n);
+    std::vector<int>& mine = rows_of[std::size_t(omp_get_thread_num())];
+    mine.clear();
+    std::vector<int> candidates;
+    for (int i = first; i < last; ++i) {
+      int touching = 0;
+      const int c = cell_of_[i];
+      const int cx = c % cells_[0], cy = (c / cells_[0]) % cells_[1],
+                cz = c / (cells_[0] * cells_[1]);
+      candidates.clear();
+      for (int dz = -1; dz <= 1; ++dz) {
+        const int z2 = cz + dz;
+        if (z2 < 0 || z2 >= cells_[2]) continue;
+        for (int dy = -1; dy <= 1; ++dy) {
+          const int y2 = cy + dy;
+          if (y2 < 0 || y2 >= cells_[1]) continue;
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int x2 = cx + dx;
+            if (x2 < 0 || x2 >= cells_[0]) continue;
+            const int cell = (z2 * cells_[1] + y2) * cells_[0] + x2;
+            for (int s = cell_start_[cell]; s < cell_start_[cell + 1]; ++s) {
+              const int j = cell_order_[s];
+              if (j <= i) continue;
+              const double ddx = x[j] - x[i], ddy = y[j] - y[i], ddz = z[j] - z[i];
+              const double contact = r[i] + r[j], reach = contact + skin;
+              const double d2 = ddx * ddx + ddy * ddy + ddz * ddz;
+              if (d2 < reach * reach) {
+                candidates.push_back(j);
+                touching += d2 < contact * contact;
+              }
+            }
           }
         }
       }
+      std::sort(candidates.begin(), candidates.end());
+      mine.insert(mine.end(), candidates.begin(), candidates.end());
+      row_length[i] = int(candidates.size());
+      row_touching_[i] = touching;
     }
-    std::sort(candidates.begin(), candidates.end());
-    pair_j_.insert(pair_j_.end(), candidates.begin(), candidates.end());
-    row_start_[i + 1] = int(pair_j_.size());
   }
+  for (int i = 0; i < n; ++i) row_start_[i + 1] = row_start_[i] + row_length[i];
+  pair_j_.clear();
+  pair_j_.reserve(std::size_t(row_start_[n]));
+  for (const auto& rows : rows_of) pair_j_.insert(pair_j_.end(), rows.begin(), rows.end());
   pairs_->resize_history(pair_j_.size());
   build_blocks();
   if (!carried.empty()) {
+#pragma omp parallel for num_threads(threads_) schedule(static)
     for (int i = 0; i < n; ++i) {
       for (int k = row_start_[i]; k < row_start_[i + 1]; ++k) {
         const Carried key{i, pair_j_[k], 0, 0, 0};
@@ -167,13 +191,24 @@ void Engine::build_blocks() {
   Blocks& b = *blocks_;
   const int n = int(p_.size());
   const int count = std::max(1, std::min(threads_, n));
-  // Boundaries balance the work: listed pairs plus a constant per grain (its own update).
+  // Boundaries balance the work: per grain its listed pairs (each tested for contact), its
+  // touching ones (the contact law: several times the test) and its own update. Listed pairs
+  // alone split a bed whose contacts crowd at the bottom (the cell order is z-major) into a
+  // bottom block with most of the contact work.
+  constexpr double kPerTouching = 4.0, kPerGrain = 2.0;
   b.start.assign(std::size_t(count) + 1, n);
   b.start[0] = 0;
-  const double total = double(pair_j_.size()) + 2.0 * n;
+  std::vector<double> work_before(std::size_t(n) + 1, 0.0);  // work of grains [0, i)
+  for (int i = 0; i < n; ++i) {
+    const double listed = double(row_start_[i + 1] - row_start_[i]);
+    const double touching = row_touching_.size() == std::size_t(n) ? row_touching_[i] : 0;
+    work_before[std::size_t(i) + 1] =
+        work_before[std::size_t(i)] + listed + kPerTouching * touching + kPerGrain;
+  }
+  const double total = work_before[std::size_t(n)];
   for (int blk = 1, i = 0; blk < count; ++blk) {
     const double target = total * blk / count;
-    while (i < n && double(row_start_[i]) + 2.0 * i < target) ++i;
+    while (i < n && work_before[std::size_t(i)] < target) ++i;
     b.start[std::size_t(blk)] = i;
   }
   b.row_split.resize(std::size_t(n));
