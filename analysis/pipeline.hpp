@@ -34,8 +34,10 @@ struct AnalysisSettings {
   std::string dem_scene;
   std::string dem_bed;        // a prepared bed file for dem_scene; empty: the scene's, or cached
   bool dem_bed_cache = true;  // keep prepared beds (analysis::default_bed_cache_dir) for reuse
-  int dem_threads = 0;        // 0: all cores; the result is the same for any number
-  double dem_cycles = 2.0;    // cycles simulated after the swimmer's amplitude ramp
+  // 1 by default: on a busy machine two threads wait at every barrier for a descheduled one
+  // (docs/neuromech.md); 0 uses all cores. The result is the same for any number.
+  int dem_threads = 1;
+  double dem_cycles = 2.0;  // cycles simulated after the swimmer's amplitude ramp
   // RFT medium: a TOML file, or a shipped medium's name (glass_3mm_dem, placeholder); empty: the
   // default, glass_3mm_dem (calibrated from scincus's own DEM).
   std::string medium_file;
@@ -57,7 +59,8 @@ struct AnalysisSettings {
     v("dem_bed", dem_bed, "prepared bed file for dem_scene (empty: the scene's, or cached)");
     v("dem_bed_cache", dem_bed_cache,
       "keep prepared beds in $SCINCUS_CACHE_DIR, $XDG_CACHE_HOME/scincus or ~/.cache/scincus");
-    v("dem_threads", dem_threads, "DEM threads (0: all cores; results do not depend on it)",
+    v("dem_threads", dem_threads,
+      "DEM threads (0: all cores, for an idle machine; results do not depend on it)",
       core::Range{0, 1024});
     // At least one: the torque is averaged over whole cycles (analysis::periodic_part).
     v("dem_cycles", dem_cycles, "cycles the DEM swimmer runs after its ramp", core::Range{1, 100});
