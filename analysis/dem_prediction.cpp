@@ -7,7 +7,6 @@
 #include "analysis/model_lags.hpp"
 #include "core/body_wave.hpp"
 #include "core/error.hpp"
-#include "dem/bed.hpp"  // prepare_bed, generate_grains
 #include "dem/bed_cache.hpp"
 #include "dem/scene.hpp"
 #include "dem/shipped_scenes.hpp"
@@ -20,11 +19,6 @@ namespace {
 // in input.bed_cache when one is given.
 dem::Particles generated_bed(const dem::Scene& scene, const DemPredictionInput& input,
                              DemPrediction& out) {
-  if (input.bed_cache.empty()) {
-    out.bed_source = "prepared";
-    const dem::Scene bare = dem::bed_scene(scene);
-    return dem::prepare_bed(bare, dem::generate_grains(bare), input.threads).grains;
-  }
   dem::CachedBed cached = dem::cached_bed(scene, input.bed_cache, input.threads);
   out.bed_source = cached.reused ? "cache" : cached.file.empty() ? "prepared" : "prepared, cached";
   out.bed_file = cached.file;

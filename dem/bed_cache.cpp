@@ -64,10 +64,11 @@ CachedBed cached_bed(const Scene& scene, const fs::path& cache_dir, int threads)
                            "generate (a bed named by the scene is read, not cached)");
   }
   CachedBed out;
-  const fs::path file = cache_dir / ("bed-" + bed_cache_key(scene) + ".h5");
+  const fs::path file =
+      cache_dir.empty() ? fs::path() : cache_dir / ("bed-" + bed_cache_key(scene) + ".h5");
   std::error_code ec;
   // 1. A bed prepared earlier.
-  if (fs::exists(file, ec)) {
+  if (!file.empty() && fs::exists(file, ec)) {
     try {
       out.grains = read_bed(file, scene);
       out.file = file;
@@ -80,9 +81,9 @@ CachedBed cached_bed(const Scene& scene, const fs::path& cache_dir, int threads)
   // 2. Prepare it.
   const Scene bare = bed_scene(scene);
   PrepareResult prepared = prepare_bed(bare, generate_grains(bare), threads);
-  if (!out.note.empty()) {
+  if (file.empty() || !out.note.empty()) {
     out.grains = std::move(prepared.grains);
-    return out;  // the unreadable file stays as it is
+    return out;  // no cache, or the unreadable file stays as it is
   }
   // 3. Keep it, and start from what a later run will read.
   try {

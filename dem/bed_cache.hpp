@@ -31,8 +31,9 @@ struct CachedBed {
 //   2. Otherwise prepare the bed (generate_grains, prepare_bed on bed_scene).
 //   3. Write it under that name (write_bed: a temporary name, then a rename) and return the grains
 //      as read back, so a prepared bed and a reused one start a run from the same state.
-// A cache folder that cannot be made or written, or a cache file that cannot be read, still gives
-// a prepared bed, with the reason in `note`; a file already in the cache is never replaced.
+// An empty cache_dir means no cache: step 2 only (file empty, no note). A cache folder that cannot
+// be made or written, or a cache file that cannot be read, still gives a prepared bed, with the
+// reason in `note`; a file already in the cache is never replaced.
 // The scene must generate its bed (bed.source = generate): InputError otherwise.
 CachedBed cached_bed(const Scene& scene, const std::filesystem::path& cache_dir, int threads = 0);
 

@@ -4,8 +4,10 @@
 // the noisy field and from its periodic part, against the onsets of the noise-free field.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "analysis/model_lags.hpp"
 #include "core/body_wave.hpp"
@@ -17,8 +19,10 @@ namespace {
 
 constexpr double kF = 2.0, kLength = 0.12;
 
-// τ(s,t) = sin(2π(f t − s/L)) + 0.3 cos(4π(f t − s/L)) (+ noise and a tone when noisy).
-core::Field torque(double cycles, bool noisy, unsigned seed = 3) {
+// τ(s,t) = sin(2π(f t − s/L − δ_c)) + 0.3 cos(4π(f t − s/L − δ_c)) (+ noise and a tone when
+// noisy), δ_c = shifts[c] in cycle c (the last shift for any later cycle; none: 0).
+core::Field torque(double cycles, bool noisy, unsigned seed = 3,
+                   const std::vector<double>& shifts = {}) {
   core::Field field;
   field.name = "torque";
   field.units = "N m";
@@ -30,8 +34,10 @@ core::Field torque(double cycles, bool noisy, unsigned seed = 3) {
   field.values.resize(samples, positions);
   for (int i = 0; i < samples; ++i) {
     for (int j = 0; j < positions; ++j) {
+      const int c = std::min(int(shifts.size()) - 1, int(field.times_s[std::size_t(i)] * kF));
+      const double shift = shifts.empty() ? 0.0 : shifts[std::size_t(c)];
       const double u = core::kTwoPi * (kF * field.times_s[std::size_t(i)] -
-                                       field.positions_s_m[std::size_t(j)] / kLength);
+                                       field.positions_s_m[std::size_t(j)] / kLength - shift);
       double v = std::sin(u) + 0.3 * std::cos(2 * u);
       if (noisy)
         v += noise(rng) + 0.8 * std::sin(core::kTwoPi * 37.0 * field.times_s[std::size_t(i)]);
@@ -39,6 +45,16 @@ core::Field torque(double cycles, bool noisy, unsigned seed = 3) {
     }
   }
   return field;
+}
+
+// The model body driven as the torque above, with the curve at 0.3, 0.5 and 0.7 L.
+ModelLagInput three_positions() {
+  ModelLagInput where;
+  where.animal_length_m = kLength;
+  where.svl_m = 0.6 * kLength;
+  where.phase.bootstrap_resamples = 0;
+  for (double s : {0.3, 0.5, 0.7}) where.curve_positions_model_m.push_back(s * kLength);
+  return where;
 }
 
 TEST(PeriodicPart, RecoversTheConstructedTorqueFromNoiseAndATone) {
@@ -54,11 +70,7 @@ TEST(PeriodicPart, RecoversTheConstructedTorqueFromNoiseAndATone) {
 
   // Onsets: the noisy field's sign flickers; its periodic part gives the clean onsets.
   const core::BodyWave model(kLength, 0.2, 1.0, kF);
-  ModelLagInput where;
-  where.animal_length_m = kLength;
-  where.svl_m = 0.6 * kLength;
-  where.phase.bootstrap_resamples = 0;
-  for (double s : {0.3, 0.5, 0.7}) where.curve_positions_model_m.push_back(s * kLength);
+  const ModelLagInput where = three_positions();
   const auto truth = predict_lags_from_model(clean, model, where).along_body;
   const auto raw = predict_lags_from_model(torque(cycles, true), model, where).along_body;
   const auto smooth = predict_lags_from_model(averaged, model, where).along_body;
@@ -88,25 +100,11 @@ TEST(TimeWindow, KeepsTheRowsFromT0UpToButNotIncludingT1) {
 // the δ_c over √cycles; unshifted cycles give an SE of zero, and one cycle gives none.
 TEST(CycleSpread, IsTheSpreadOfTheCyclesOwnLagsOverRootCycles) {
   const std::vector<double> shifts = {0.02, -0.02, 0.01, -0.01, 0.0, 0.0};
-  auto shifted = [&](const std::vector<double>& by) {
-    core::Field field = torque(double(by.size()), false);
-    for (int i = 0; i < field.time_count(); ++i) {
-      const int c = std::min(int(by.size()) - 1, int(field.times_s[std::size_t(i)] * kF));
-      for (int j = 0; j < field.position_count(); ++j) {
-        const double u =
-            core::kTwoPi * (kF * field.times_s[std::size_t(i)] -
-                            field.positions_s_m[std::size_t(j)] / kLength - by[std::size_t(c)]);
-        field.values(i, j) = std::sin(u) + 0.3 * std::cos(2 * u);
-      }
-    }
-    return field;
+  auto shifted = [](const std::vector<double>& by) {
+    return torque(double(by.size()), false, 3, by);
   };
   const core::BodyWave model(kLength, 0.2, 1.0, kF);
-  ModelLagInput where;
-  where.animal_length_m = kLength;
-  where.svl_m = 0.6 * kLength;
-  where.phase.bootstrap_resamples = 0;
-  for (double s : {0.3, 0.5, 0.7}) where.curve_positions_model_m.push_back(s * kLength);
+  ModelLagInput where = three_positions();
   where.electrodes = {{0, "e0", 0.5, 0.4 * kLength, core::Side::left}};
 
   const auto spread = cycle_spread(shifted(shifts), model, where);

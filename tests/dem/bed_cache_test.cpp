@@ -98,6 +98,14 @@ TEST(BedCache, PreparesOnceThenReusesTheSameGrains) {
   EXPECT_EQ(read_file(first.file), bytes);
 }
 
+TEST(BedCache, NoCacheFolderPreparesWithoutAFile) {
+  const CachedBed bed = cached_bed(cached_scene(), {}, 1);
+  EXPECT_FALSE(bed.reused);
+  EXPECT_TRUE(bed.file.empty());
+  EXPECT_TRUE(bed.note.empty()) << bed.note;
+  EXPECT_EQ(bed.grains.size(), 150u);
+}
+
 TEST(BedCache, AnUnusableCacheStillGivesABedAndLeavesFilesAlone) {
   TempDir work;
   const Scene scene = cached_scene();
