@@ -181,7 +181,8 @@ void run_emg(const EmgArguments& args) {
                           {"onset_at_bound", flags.onset_at_bound},
                           {"offset_at_bound", flags.offset_at_bound},
                           {"merged_after_refine", flags.merged},
-                          {"hysteresis", flags.hysteresis}});
+                          {"hysteresis", flags.hysteresis},
+                          {"long_window", flags.long_window}});
       }
       channels.push_back({{"name", c.name},
                           {"fs_hz", c.fs_hz},

@@ -14,6 +14,7 @@
 #include "emg/envelope.hpp"
 #include "emg/filters.hpp"
 #include "emg/hysteresis_extent.hpp"
+#include "emg/long_window_energy.hpp"
 #include "emg/spectra.hpp"
 
 namespace scincus::emg {
@@ -589,7 +590,15 @@ ChannelBursts detect_filtered(const std::vector<double>& filtered, double fs_hz,
   // The spike rule judges each run before gaps are merged, so an ECG beat just before a burst is
   // dropped instead of being glued onto it (an onset tens of ms early).
   const bool hysteresis_on = options.method == Method::threshold && min_duration > 1;
-  std::vector<Interval> runs, extents;
+  // New bursts only from the slower statistics: one reaching within min_gap of a burst already
+  // found would be glued onto it and move its (already refined) onset.
+  auto reaches_a_burst = [&](const std::vector<Interval>& bursts, const Interval& candidate) {
+    return std::any_of(bursts.begin(), bursts.end(), [&](const Interval& iv) {
+      return iv.offset - iv.onset >= min_duration && iv.onset < candidate.offset + min_gap &&
+             candidate.onset < iv.offset + min_gap;
+    });
+  };
+  std::vector<Interval> runs, extents, seeds;
   if (hysteresis_on) runs = intervals;
   result.rejected_spikes = reject_spikes(intervals, filtered, rest, fs_hz, options);
   std::vector<BurstFlags> flags(intervals.size());
@@ -609,15 +618,7 @@ ChannelBursts detect_filtered(const std::vector<double>& filtered, double fs_hz,
       }
       if (!hysteresis) hysteresis.emplace(filtered, rest.start, rest.end, min_duration, options.h);
       const auto extent = hysteresis->extent(run);
-      // New bursts only: one reaching within min_gap of a burst found at the upper threshold
-      // would be glued onto it and move its (already refined) onset.
-      if (!extent || std::any_of(intervals.begin(), intervals.end(), [&](const Interval& iv) {
-            return iv.offset - iv.onset >= min_duration && iv.onset < extent->offset + min_gap &&
-                   extent->onset < iv.offset + min_gap;
-          })) {
-        continue;
-      }
-      extents.push_back(*extent);
+      if (extent && !reaches_a_burst(intervals, *extent)) extents.push_back(*extent);
     }
     if (!extents.empty()) {
       result.rejected_spikes += reject_spikes(extents, filtered, rest, fs_hz, options);
@@ -628,22 +629,60 @@ ChannelBursts detect_filtered(const std::vector<double>& filtered, double fs_hz,
       merge_close(intervals, flags, min_gap);
     }
   }
+  // Only a window longer than min_duration adds anything: the hysteresis RMS already averages over
+  // min_duration (BioSPPy's emg.txt at its documented 500 ms gained a burst outside its activity
+  // windows from an 80 ms window).
+  if (options.method == Method::threshold && options.long_window_ms > options.min_duration_ms) {
+    // Long weak bursts that neither statistic above saw (emg/long_window_energy.hpp), judged by
+    // the spike rule as a whole like the hysteresis extents.
+    std::vector<Interval> found;
+    for (const Interval& iv : intervals)
+      if (iv.offset - iv.onset >= min_duration) found.push_back(iv);
+    const LongWindowEnergy energy(filtered, rest.start, rest.end,
+                                  samples_of(options.long_window_ms, fs_hz), options.h, found,
+                                  min_gap);
+    for (const Interval& candidate : energy.candidates()) {
+      if (!reaches_a_burst(intervals, candidate)) seeds.push_back(candidate);
+    }
+    if (!seeds.empty()) {
+      result.rejected_spikes += reject_spikes(seeds, filtered, rest, fs_hz, options);
+      intervals.insert(intervals.end(), seeds.begin(), seeds.end());
+      std::sort(intervals.begin(), intervals.end(),
+                [](const Interval& a, const Interval& b) { return a.onset < b.onset; });
+      flags.assign(intervals.size(), BurstFlags{});
+      merge_close(intervals, flags, min_gap);
+    }
+  }
   std::erase_if(intervals, [&](const Interval& iv) {
     return iv.offset - iv.onset < std::max<std::size_t>(1, min_duration);
   });
   flags.assign(intervals.size(), BurstFlags{});
-  for (std::size_t i = 0, e = 0; i < intervals.size(); ++i) {
-    while (e < extents.size() && extents[e].offset <= intervals[i].onset) ++e;
-    flags[i].hysteresis = e < extents.size() && extents[e].onset < intervals[i].offset;
+  auto overlaps_any = [](const std::vector<Interval>& found, const Interval& iv) {
+    return std::any_of(found.begin(), found.end(), [&](const Interval& f) {
+      return f.onset < iv.offset && iv.onset < f.offset;
+    });
+  };
+  for (std::size_t i = 0; i < intervals.size(); ++i) {
+    flags[i].hysteresis = overlaps_any(extents, intervals[i]);
+    flags[i].long_window = overlaps_any(seeds, intervals[i]);
   }
   if (options.refine) {
     refine_intervals(intervals, flags, filtered, rest, fs_hz, options, one_sided);
     result.merged_after_refine = merge_close(intervals, flags, min_gap);
     // A burst found by hysteresis whose refined edges leave less than min_duration is a fragment
-    // (the tail of a burst, BMC's record at 0.94 s), not a burst.
+    // (the tail of a burst, BMC's record at 0.94 s), not a burst. One found by the long window
+    // alone must last three quarters of that window: its statistic cannot tell a shorter weak
+    // event from a fluctuation of rest (a 38 ms one, 1.7× rest, 66 ms before a burst of the
+    // coherent trial at 12 dB, was such a fluctuation).
+    const std::size_t long_shortest =
+        std::max(min_duration, samples_of(0.75 * options.long_window_ms, fs_hz));
     std::size_t out = 0;
     for (std::size_t i = 0; i < intervals.size(); ++i) {
-      if (flags[i].hysteresis && intervals[i].offset - intervals[i].onset < min_duration) continue;
+      const std::size_t length = intervals[i].offset - intervals[i].onset;
+      if ((flags[i].hysteresis && length < min_duration) ||
+          (flags[i].long_window && !flags[i].hysteresis && length < long_shortest)) {
+        continue;
+      }
       intervals[out] = intervals[i];
       flags[out++] = flags[i];
     }

@@ -61,7 +61,13 @@ struct BurstOptions {
   // threshold in several pieces, none 30 ms long (TKEO at 3 dB; BMC's third burst with TKEO
   // lost its first 58 ms when every piece had to be 30 ms).
   double min_run_ms = 10.0;
-  double min_gap_ms = 50.0;   // gaps shorter than this are merged into one burst
+  double min_gap_ms = 50.0;  // gaps shorter than this are merged into one burst
+  // Long, weak bursts (emg/long_window_energy.hpp): the mean square over this window, h SDs above
+  // its level where no burst was found, seeds a burst where neither the envelope nor the
+  // hysteresis found one (method threshold only, and only when longer than min_duration_ms,
+  // which the hysteresis RMS already averages over). 0 = off. 80 ms, not 100: on seven seeds of the
+  // ramped construction at 3 dB it missed 51 of 2402 bursts against 57 (docs/emg.md).
+  double long_window_ms = 80.0;
   bool rest_auto = true;      // find the quietest window of rest_window_s automatically
   double rest_start_s = 0.0;  // explicit rest window on the recording's clock (rest_auto false)
   double rest_end_s = 0.0;
@@ -103,6 +109,8 @@ struct BurstOptions {
     v("min_duration_ms", min_duration_ms, "shortest burst kept, ms");
     v("min_run_ms", min_run_ms, "shorter runs are dropped before gaps are merged, ms");
     v("min_gap_ms", min_gap_ms, "shorter gaps are merged, ms");
+    v("long_window_ms", long_window_ms,
+      "window of the mean square that finds long weak bursts (0 = off), ms");
     v("rest_auto", rest_auto, "find the quietest window as rest");
     v("rest_start_s", rest_start_s, "rest window start, s (recording clock)");
     v("rest_end_s", rest_end_s, "rest window end, s (recording clock)");
@@ -134,6 +142,8 @@ struct BurstFlags {
   // Found by hysteresis (emg/hysteresis_extent.hpp): its runs above the threshold were too short
   // for a burst, its extent on the min_duration RMS above h − 1 rest SDs long enough.
   bool hysteresis = false;
+  // Found by the long-window mean square (emg/long_window_energy.hpp) alone.
+  bool long_window = false;
 };
 
 struct ChannelBursts {

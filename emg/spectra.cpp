@@ -172,4 +172,27 @@ std::vector<double> hilbert_envelope(std::span<const double> x) {
   return result;
 }
 
+std::vector<double> autocovariance(std::span<const double> x, std::size_t max_lag) {
+  const std::size_t m = x.size();
+  if (m == 0) return {};
+  max_lag = std::min(max_lag, m - 1);
+  std::size_t n = 1;
+  while (n < 2 * m) n *= 2;
+  double mean = 0.0;
+  for (double v : x) mean += v;
+  mean /= double(m);
+  // Both transforms use the cached real-to-complex plan: |X|² is real and even, so its inverse
+  // transform is its forward one over n.
+  R2c& fft = r2c_plan(int(n));
+  for (std::size_t i = 0; i < n; ++i) fft.in[i] = i < m ? x[i] - mean : 0.0;
+  fftw_execute(fft.plan);
+  for (std::size_t k = 0; k <= n / 2; ++k)
+    fft.in[k] = fft.out[k][0] * fft.out[k][0] + fft.out[k][1] * fft.out[k][1];
+  for (std::size_t k = n / 2 + 1; k < n; ++k) fft.in[k] = fft.in[n - k];
+  fftw_execute(fft.plan);
+  std::vector<double> r(max_lag + 1);
+  for (std::size_t k = 0; k <= max_lag; ++k) r[k] = fft.out[k][0] / double(n) / double(m);
+  return r;
+}
+
 }  // namespace scincus::emg

@@ -1,6 +1,7 @@
 #pragma once
 // Spectra with FFTW: Welch power spectral density, mean and median frequency, and the analytic
 // signal's magnitude (Hilbert envelope).
+#include <cstddef>
 #include <span>
 #include <vector>
 
@@ -25,5 +26,9 @@ double median_frequency(const Psd& psd);
 
 // |analytic signal| by FFT (zero the negative frequencies, double the positive ones).
 std::vector<double> hilbert_envelope(std::span<const double> x);
+
+// The biased autocovariance R(k) = (1/m) Σ_i (x_i − x̄)(x_{i+k} − x̄) for k = 0 … max_lag (capped at
+// m − 1), by FFT (Wiener–Khinchin, zero-padded to at least 2m so that lags do not wrap).
+std::vector<double> autocovariance(std::span<const double> x, std::size_t max_lag);
 
 }  // namespace scincus::emg

@@ -59,6 +59,10 @@ void BM_PipelineLongRecord(benchmark::State& state) {
 }
 BENCHMARK(BM_PipelineLongRecord)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 
+// What the long-window statistic for weak bursts costs on the hum record (default settings with
+// it off, against BM_PipelineHumRemoved).
+void BM_PipelineHumRemovedNoLongWindow(benchmark::State& state);
+
 // What the default ECG spike rule costs (threshold method, rule off).
 void BM_PipelineNoSpikeRule(benchmark::State& state) {
   const auto& r = record();
@@ -98,6 +102,17 @@ void BM_PipelineHumRemoved(benchmark::State& state) {
   report(state, r);
 }
 BENCHMARK(BM_PipelineHumRemoved)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
+
+void BM_PipelineHumRemovedNoLongWindow(benchmark::State& state) {
+  const auto& r = hum_record();
+  emg::BurstOptions options;
+  options.long_window_ms = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(emg::analyze_emg(r, options));
+  report(state, r);
+}
+BENCHMARK(BM_PipelineHumRemovedNoLongWindow)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime();
 
 // The same record through the notch method (--config hum_method = "notch": three notches at
 // Q = 100, 4.4 s of padding per end, the hum fit at each end).

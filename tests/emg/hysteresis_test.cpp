@@ -36,8 +36,9 @@ TEST(HysteresisExtent, GrowsAShortRunToItsBurst) {
 // Rest only, 60 s per record, seeds 1–5: the ramped construction's coloured baseline with 50 Hz
 // hum (6 channels) and the independent one's baseline with hum, drift and ECG (4 channels),
 // default settings. The envelope threshold alone gave 0.09 false bursts per channel-minute on these
-// and the coherent construction's baseline; with hysteresis 0.25. Bound: 1 per channel-minute,
-// under 1 per 100 bursts at these constructions' 115–150 bursts per channel-minute.
+// and the coherent construction's baseline; with hysteresis 0.25; with the long window as well
+// 0.26 (13 in 50 channel-minutes). Bound: 1 per channel-minute, under 1 per 100 bursts at these
+// constructions' 115–150 bursts per channel-minute.
 TEST(HysteresisExtent, FalseBurstsAtRestStayRare) {
   int false_bursts = 0;
   double minutes = 0.0;

@@ -77,16 +77,16 @@ std::vector<double> inband_ratios(const testing::RampedEmg& record, const EmgAna
   return ratios;
 }
 
-// The criteria at 10 dB (≤ 2 ms median, ≤ 2 % missed, ≤ 1 false per 100) and the onset
-// bound at 3 dB (≤ 8 ms), defaults throughout. At 3 dB this construction is harder than the
-// independent one at the same nominal SNR (its carriers put part of their power above the 450 Hz
-// band edge, and gamma(8) amplitudes fall below half the mean 5 % of the time: a median burst has
-// 6× the rest's in-band power, the weakest tenth under 3.3×). The envelope threshold alone (h = 4)
-// missed 37 of 346 (10.7 %), 26 of them with runs above it too short to merge into 30 ms;
-// hysteresis (emg/hysteresis_extent.hpp) finds all but 11 (3.2 %): 3 whose envelope never crosses
-// the threshold, 4 that cross it only in runs under min_run_ms, 4 whose RMS extent stays short.
-// Asserted at 3 dB: at most 3.5 % missed (the 2 % target is not reached here), and only weak
-// bursts missed, each below the median burst's in-band power.
+// The criteria at 10 dB and 3 dB: median onset ≤ 2 ms / ≤ 8 ms, ≤ 2 % missed, ≤ 1 false per 100;
+// defaults throughout. At 3 dB this construction is harder than the independent one at the same
+// nominal SNR (its carriers put part of their power above the 450 Hz band edge, and gamma(8)
+// amplitudes fall below half the mean 5 % of the time: a median burst has 6× the rest's in-band
+// power, the weakest tenth under 3.3×). The envelope threshold alone (h = 4) missed 37 of 346
+// (10.7 %); with hysteresis (emg/hysteresis_extent.hpp) 11 (3.2 %), all long and weak (74–261 ms,
+// 1.6–2.8× rest); with the long-window statistic (emg/long_window_energy.hpp) 6 (1.7 %). On six
+// other seeds of this construction it misses 1.5–4.9 % (66 of 2402 over all seven against 148
+// without it, docs/emg.md): the 2 % holds on this seed, not on every one. Also asserted: only weak
+// bursts are missed, each below the median burst's in-band power.
 TEST(RampedEmg, OnsetAccuracyAt10And3Db) {
   for (double snr_db : {10.0, 3.0}) {
     RampedEmgOptions o;
@@ -103,9 +103,8 @@ TEST(RampedEmg, OnsetAccuracyAt10And3Db) {
     EXPECT_LE(score.median_onset_error_s(), (snr_db >= 10 ? 2e-3 : 8e-3)) << label;
     EXPECT_LE(double(score.false_bursts), 0.01 * score.truth) << label;
     double strongest_missed = 0.0, median_burst = 0.0;
-    if (snr_db >= 10) {
-      EXPECT_LE(double(score.missed), 0.02 * score.truth) << label;
-    } else {
+    EXPECT_LE(double(score.missed), 0.02 * score.truth) << label;
+    if (snr_db < 10) {
       const auto ratios = inband_ratios(record, analysis, options);
       median_burst = median(ratios);
       for (std::size_t j = 0; j < record.truth.size(); ++j) {
@@ -118,7 +117,6 @@ TEST(RampedEmg, OnsetAccuracyAt10And3Db) {
         if (!any) strongest_missed = std::max(strongest_missed, ratios[j]);
       }
       EXPECT_LT(strongest_missed, median_burst) << label;
-      EXPECT_LE(double(score.missed), 0.035 * score.truth) << label;
     }
     std::printf(
         "[ ramped %s ] %d bursts: median onset %.2f ms, missed %d (in-band power of the "
