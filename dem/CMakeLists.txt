@@ -6,7 +6,7 @@ configure_file(shipped_scene_text.cpp.in ${PROJECT_BINARY_DIR}/generated/dem/shi
 scincus_add_module(dem
   SOURCES accuracy_sweep.cpp contact.cpp scene.cpp engine.cpp pair_kernel.cpp
           neighbours.cpp walls.cpp effect_registry.cpp
-          intruders.cpp body_contacts.cpp rod.cpp swimmer.cpp bed.cpp bed_cache.cpp overlap.cpp
+          intruders.cpp body_contacts.cpp rod.cpp swimmer.cpp robot_wave.cpp bed.cpp bed_cache.cpp overlap.cpp
           recorders.cpp simulation.cpp lammps_export.cpp lammps_import.cpp shipped_scenes.cpp
           ${PROJECT_BINARY_DIR}/generated/dem/shipped_scene_text.cpp
   DEPENDS scincus_core Eigen3::Eigen OpenMP::OpenMP_CXX)

@@ -163,7 +163,7 @@ struct SwimmerSettings {
   double a_over_lambda = 0.2;
   double xi = 1.0;
   double f_hz = 2.0;
-  double beta0_rad = 0.0;  // robot form amplitude; 0: from a_over_lambda (2π A/λ · 2 sin(πξ/N))
+  double beta0_rad = 0.0;  // robot form amplitude; 0: from the lab A/λ (dem/robot_wave.hpp)
   double depth_m = 0.03;
   bool free_depth = false;   // true: vertical motion from the grain forces and gravity
   double start_x_m = 0.0;    // 0: middle of the box

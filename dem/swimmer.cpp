@@ -11,6 +11,7 @@
 #include "dem/effect_registry.hpp"
 #include "dem/intruders.hpp"
 #include "dem/intruders_internal.hpp"
+#include "dem/robot_wave.hpp"
 
 namespace scincus::dem {
 
@@ -40,10 +41,13 @@ class SwimmerModel {
       mass_.push_back(s.mass_kg * width_[k] / total);
       inertia_.push_back(mass_[k] * (seg_length_ * seg_length_ + width_[k] * width_[k]) / 12.0);
     }
-    lambda_ = s.wave == WaveForm::sandfish ? wave_.lambda_m() : s.length_m / s.xi;
-    beta0_ = s.beta0_rad > 0.0 ? s.beta0_rad
-                               : 2.0 * std::atan(core::kTwoPi * s.a_over_lambda) *
-                                     std::sin(core::kPi * s.xi / n) / s.xi;
+    if (s.wave == WaveForm::sandfish) {
+      lambda_ = wave_.lambda_m();
+    } else {
+      const RobotWave robot = robot_wave(n, s.xi, s.a_over_lambda, s.beta0_rad);
+      beta0_ = robot.beta0_rad;
+      lambda_ = robot.lambda_over_length * s.length_m;  // lab frame, as the sandfish form's
+    }
   }
   int segments() const { return s_.segments; }
   double segment_length() const { return seg_length_; }
