@@ -602,6 +602,17 @@ ChannelBursts detect_filtered(const std::vector<double>& filtered, double fs_hz,
   if (hysteresis_on) runs = intervals;
   result.rejected_spikes = reject_spikes(intervals, filtered, rest, fs_hz, options);
   std::vector<BurstFlags> flags(intervals.size());
+  // Candidates from a slower statistic: those passing the spike rule as a whole join the bursts,
+  // merged where they come closer than min_gap (the kept ones stay in `more`, for the flags).
+  auto add_candidates = [&](std::vector<Interval>& more) {
+    if (more.empty()) return;
+    result.rejected_spikes += reject_spikes(more, filtered, rest, fs_hz, options);
+    intervals.insert(intervals.end(), more.begin(), more.end());
+    std::sort(intervals.begin(), intervals.end(),
+              [](const Interval& a, const Interval& b) { return a.onset < b.onset; });
+    flags.assign(intervals.size(), BurstFlags{});
+    merge_close(intervals, flags, min_gap);
+  };
   merge_close(intervals, flags, min_gap);
   if (hysteresis_on) {
     // Runs that make no burst (too short once merged, or too weak above spike_reject_hz on their
@@ -620,14 +631,7 @@ ChannelBursts detect_filtered(const std::vector<double>& filtered, double fs_hz,
       const auto extent = hysteresis->extent(run);
       if (extent && !reaches_a_burst(intervals, *extent)) extents.push_back(*extent);
     }
-    if (!extents.empty()) {
-      result.rejected_spikes += reject_spikes(extents, filtered, rest, fs_hz, options);
-      intervals.insert(intervals.end(), extents.begin(), extents.end());
-      std::sort(intervals.begin(), intervals.end(),
-                [](const Interval& a, const Interval& b) { return a.onset < b.onset; });
-      flags.assign(intervals.size(), BurstFlags{});
-      merge_close(intervals, flags, min_gap);
-    }
+    add_candidates(extents);
   }
   // Only a window longer than min_duration adds anything: the hysteresis RMS already averages over
   // min_duration (BioSPPy's emg.txt at its documented 500 ms gained a burst outside its activity
@@ -644,14 +648,7 @@ ChannelBursts detect_filtered(const std::vector<double>& filtered, double fs_hz,
     for (const Interval& candidate : energy.candidates()) {
       if (!reaches_a_burst(intervals, candidate)) seeds.push_back(candidate);
     }
-    if (!seeds.empty()) {
-      result.rejected_spikes += reject_spikes(seeds, filtered, rest, fs_hz, options);
-      intervals.insert(intervals.end(), seeds.begin(), seeds.end());
-      std::sort(intervals.begin(), intervals.end(),
-                [](const Interval& a, const Interval& b) { return a.onset < b.onset; });
-      flags.assign(intervals.size(), BurstFlags{});
-      merge_close(intervals, flags, min_gap);
-    }
+    add_candidates(seeds);
   }
   std::erase_if(intervals, [&](const Interval& iv) {
     return iv.offset - iv.onset < std::max<std::size_t>(1, min_duration);
