@@ -263,15 +263,18 @@ void Engine::kick_drift_with() {
   double max_d2 = 0.0;
 #pragma omp parallel num_threads(threads_) reduction(max : max_d2)
   {
-    const auto [lo, hi] = thread_range(n);
+    const auto [lo, hi] = block_range(n);
     half_kick<kRotation>(a, lo, hi, h);
+    double largest = 0.0;
     for (int i = lo; i < hi; ++i) {
       a.x[i] += dt * a.vx[i];
       a.y[i] += dt * a.vy[i];
       a.z[i] += dt * a.vz[i];
       const double dx = a.x[i] - x0[i], dy = a.y[i] - y0[i], dz = a.z[i] - z0[i];
-      max_d2 = std::max(max_d2, dx * dx + dy * dy + dz * dz);
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      largest = std::max(largest, d2);
     }
+    max_d2 = largest;
   }
   max_displacement2_ = max_d2;
 }
@@ -279,7 +282,7 @@ void Engine::kick_drift_with() {
 void Engine::kick() {
 #pragma omp parallel num_threads(threads_)
   {
-    const auto [lo, hi] = thread_range(int(p_.size()));
+    const auto [lo, hi] = block_range(int(p_.size()));
     kick_range(lo, hi);
   }
 }
@@ -308,6 +311,15 @@ void Engine::kick_with(int lo, int hi) {
     }
   }
   half_kick<kRotation>(a, lo, hi, 0.5 * options_.dt_s);
+}
+
+// This thread's block of the pair kernel (dem/engine_internal.hpp) inside a parallel region, so
+// that the grains whose forces a thread summed are the ones it moves (their cache lines stay on
+// its core); the schedule(static) split where the blocks are not one per thread.
+std::pair<int, int> Engine::block_range(int n) const {
+  const int t = omp_get_thread_num(), count = omp_get_num_threads();
+  if (int(blocks_->count()) != count || blocks_->start.back() != n) return thread_range(n);
+  return {blocks_->start[std::size_t(t)], blocks_->start[std::size_t(t) + 1]};
 }
 
 // This thread's contiguous share of [0, n) inside a parallel region (the schedule(static) split).

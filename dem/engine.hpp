@@ -177,6 +177,7 @@ class Engine {
   template <bool kGravity, bool kRotation>
   void kick_with(int lo, int hi);
   static std::pair<int, int> thread_range(int n);
+  std::pair<int, int> block_range(int n) const;
   void plan_force_region();
   void check_safety();
 

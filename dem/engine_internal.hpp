@@ -34,6 +34,10 @@ struct Engine::Blocks {
   std::vector<int> row_split;    // per grain: first pair of its row whose second grain lies in a
                                  // later block (row_start[i + 1] when none)
   std::vector<int> cross_start;  // block b's cross pairs are [cross_start[b], cross_start[b + 1])
+  // The listed pair of each cross slot: the cross pairs are computed in equal shares by all the
+  // threads, not by their block's (with blocks split along z-major cell order, every cross pair
+  // of two blocks belongs to the lower one, and its thread computed them while the other waited).
+  std::vector<int> cross_pair;
   // Cross pairs by second grain: (grain, cross index), sorted; block b's are
   // [incoming_start[b], incoming_start[b + 1]).
   std::vector<std::pair<int, int>> incoming;
@@ -41,7 +45,7 @@ struct Engine::Blocks {
   std::size_t count() const { return start.size() - 1; }
   std::size_t bytes() const {
     return (start.capacity() + pair_i.capacity() + row_split.capacity() + cross_start.capacity() +
-            incoming_start.capacity()) *
+            cross_pair.capacity() + incoming_start.capacity()) *
                sizeof(int) +
            incoming.capacity() * sizeof(std::pair<int, int>);
   }

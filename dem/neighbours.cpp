@@ -192,9 +192,9 @@ void Engine::build_blocks() {
   const int n = int(p_.size());
   const int count = std::max(1, std::min(threads_, n));
   // Boundaries balance the work: per grain its listed pairs (each tested for contact), its
-  // touching ones (the contact law: several times the test) and its own update. Listed pairs
-  // alone split a bed whose contacts crowd at the bottom (the cell order is z-major) into a
-  // bottom block with most of the contact work.
+  // touching ones and wall contacts (the contact law: several times the test) and its own update.
+  // Listed pairs alone split a bed whose contacts crowd at the bottom (the cell order is z-major)
+  // into a bottom block with most of the contact work.
   constexpr double kPerTouching = 4.0, kPerGrain = 2.0;
   b.start.assign(std::size_t(count) + 1, n);
   b.start[0] = 0;
@@ -204,6 +204,12 @@ void Engine::build_blocks() {
     const double touching = row_touching_.size() == std::size_t(n) ? row_touching_[i] : 0;
     work_before[std::size_t(i) + 1] =
         work_before[std::size_t(i)] + listed + kPerTouching * touching + kPerGrain;
+    // A wall contact runs the same contact law (the fused walls of finish_block): the floor's
+    // all fall in the lowest block.
+    for (const Wall& w : walls_) {
+      const double dist = dot(Vec3{p_.x[i], p_.y[i], p_.z[i]} - w.point, w.normal);
+      if (dist < p_.radius[i]) work_before[std::size_t(i) + 1] += kPerTouching;
+    }
   }
   const double total = work_before[std::size_t(n)];
   for (int blk = 1, i = 0; blk < count; ++blk) {
@@ -218,6 +224,7 @@ void Engine::build_blocks() {
   }
   b.cross_start.assign(std::size_t(count) + 1, 0);
   b.incoming.clear();
+  b.cross_pair.clear();
   int cross = 0;
   for (int blk = 0; blk < count; ++blk) {
     const int hi = b.start[std::size_t(blk) + 1];
@@ -227,7 +234,10 @@ void Engine::build_blocks() {
       const int* end = pair_j_.data() + row_start_[i + 1];
       const int* split = std::lower_bound(row, end, hi);
       b.row_split[std::size_t(i)] = int(split - pair_j_.data());
-      for (const int* k = split; k < end; ++k) b.incoming.emplace_back(*k, cross++);
+      for (const int* k = split; k < end; ++k) {
+        b.cross_pair.push_back(int(k - pair_j_.data()));
+        b.incoming.emplace_back(*k, cross++);
+      }
     }
   }
   b.cross_start[std::size_t(count)] = cross;

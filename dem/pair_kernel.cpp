@@ -140,28 +140,24 @@ class PairLoop {
     return m;
   }
 
-  // Phase 1 of block b: its cross pairs into the cross arrays (zero where not touching).
-  SCINCUS_DEM_SIMD_CLONES void cross_pairs(std::size_t b) {
-    const int lo = blocks_.start[b], hi = blocks_.start[b + 1];
-    const int* split = blocks_.row_split.data();
-    const std::size_t c0 = std::size_t(blocks_.cross_start[b]);
-    const std::size_t c1 = std::size_t(blocks_.cross_start[b + 1]);
+  // Phase 1: the cross slots [c0, c1) into the cross arrays (zero where not touching). Each slot
+  // is one listed pair, computed alone, so which thread computes it changes no bit.
+  SCINCUS_DEM_SIMD_CLONES void cross_pairs(std::size_t c0, std::size_t c1) {
     for (auto* v : {&pa_.fx, &pa_.fy, &pa_.fz, &pa_.tx, &pa_.ty, &pa_.tz}) {
       if (!kTorque && v == &pa_.tx) break;
       std::fill(v->begin() + std::ptrdiff_t(c0), v->begin() + std::ptrdiff_t(c1), 0.0);
     }
+    const int* __restrict pair_i = blocks_.pair_i.data();
+    const int* __restrict cross_pair = blocks_.cross_pair.data();
     int touch[kChunk] = {};  // initialized: GCC cannot see that only [0, m) is read
     int slot[kChunk];
     int m = 0;
-    int c = int(c0);
-    for (int i = lo; i < hi; ++i) {
-      const double xi = g_.x[i], yi = g_.y[i], zi = g_.z[i], ri = g_.radius[i];
-      for (int k = split[i]; k < row_start_[i + 1]; ++k, ++c) {
-        touch[m] = k;
-        slot[m] = c;
-        m += touching(pair_j_[k], k, xi, yi, zi, ri);
-        if (m == kChunk) m = store_cross(m, touch, slot);
-      }
+    for (int c = int(c0); c < int(c1); ++c) {
+      const int k = cross_pair[c], i = pair_i[k];
+      touch[m] = k;
+      slot[m] = c;
+      m += touching(pair_j_[k], k, g_.x[i], g_.y[i], g_.z[i], g_.radius[i]);
+      if (m == kChunk) m = store_cross(m, touch, slot);
     }
     store_cross(m, touch, slot);
   }
@@ -279,12 +275,15 @@ class PairKernelImpl final : public Engine::PairKernel {
       if (finish) e.finish_block(0, int(e.particles().size()));
       return;
     }
-    // One region: every block's cross pairs, a barrier, then each block's own sums and what the
-    // engine fused after them (block b is thread b's with schedule(static, 1)).
+    // One region: the cross pairs in equal shares, a barrier, then each block's own sums and
+    // what the engine fused after them (block b is thread b's with schedule(static, 1)).
+    const std::size_t cross = blocks.cross_pair.size();
 #pragma omp parallel num_threads(e.threads())
     {
 #pragma omp for schedule(static, 1)
-      for (int b = 0; b < count; ++b) loop.cross_pairs(std::size_t(b));
+      for (int b = 0; b < count; ++b)
+        loop.cross_pairs(cross * std::size_t(b) / std::size_t(count),
+                         cross * std::size_t(b + 1) / std::size_t(count));
 #pragma omp for schedule(static, 1) nowait
       for (int b = 0; b < count; ++b) {
         loop.block_forces(std::size_t(b));
