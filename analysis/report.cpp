@@ -130,6 +130,7 @@ nlohmann::json analysis_summary(const TrialAnalysis& a, const AnalysisOutcome& o
          {"predicted_lag_dem",
           row.predicted_dem ? nlohmann::json(*row.predicted_dem) : nlohmann::json()},
          {"predicted_lag_dem_se", dem_se(a, a.measured[e].electrode.channel)},
+         {"bursts_sharing_a_crest", a.measured[e].bursts_sharing_a_crest},
          {"note", a.measured[e].note}});
   }
   summary["trial"] = a.source;

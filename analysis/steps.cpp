@@ -159,6 +159,12 @@ void AnalysisSteps::measure_phase_lags() {
                                                config.phase);
     warn_about_clocks();
     for (const auto& lags : a.measured) {
+      if (lags.bursts_sharing_a_crest > 0) {
+        warn("comparison: electrode " + lags.electrode.name + ": " +
+             std::to_string(lags.bursts_sharing_a_crest) +
+             " burst(s) matched a convexity maximum that a larger burst also matched, left out "
+             "of the lags (noise or a split burst; see tables/bursts.csv)");
+      }
       if (lags.onset_lag.n == 0) {
         warn("comparison: electrode " + lags.electrode.name + " matched no burst" +
              (lags.note.empty() ? std::string() : " (" + lags.note + ")") +
@@ -296,8 +302,7 @@ void AnalysisSteps::predict_with_dem_model() {
     out.write_attribute(group, "termination",
                         std::string(core::to_string(a.dem_model->termination)));
     out.write_attribute(group, "cycles", double(a.dem_model->spread.cycles));
-    out.write_attribute(group, "lag_se_max_along_body",
-                        a.dem_model->spread.largest_along_body());
+    out.write_attribute(group, "lag_se_max_along_body", a.dem_model->spread.largest_along_body());
     core::write_field(out, group, a.dem_model->torque);
   }
 }

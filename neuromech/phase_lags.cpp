@@ -190,18 +190,41 @@ std::vector<ElectrodeLags> measure_phase_lags(const core::Field& curvature, doub
     }
     lags.max_convex_times_s =
         max_convexity_times(curvature, electrode.s_m, electrode.side, period_s, options.events);
+    // Each burst's crest. Bursts of one crest less than half a cycle apart are one activation
+    // (noise, or a burst split in two), of which the largest by area is kept; farther apart they
+    // are two cycles that the wrapped lag puts on one crest (lags near ±0.5), and both stay.
+    std::vector<std::pair<double, const core::Burst*>> matched;  // (crest, burst), onset order
     for (const auto& burst : bursts) {
       if (burst.channel != electrode.channel) continue;
       if (options.skip_open_onsets && burst.open_onset) continue;
       const auto peak = nearest(lags.max_convex_times_s, burst.onset_s);
       if (!peak || std::abs(*peak - burst.onset_s) > reach) continue;
+      matched.emplace_back(*peak, &burst);
+    }
+    std::stable_sort(matched.begin(), matched.end(), [](const auto& l, const auto& r) {
+      return l.first != r.first ? l.first < r.first : l.second->onset_s < r.second->onset_s;
+    });
+    std::vector<std::pair<double, const core::Burst*>> by_crest;
+    for (std::size_t k = 0; k < matched.size(); ++k) {
+      const auto& [crest, burst] = matched[k];
+      const bool same_activation = k > 0 && matched[k - 1].first == crest &&
+                                   burst->onset_s - matched[k - 1].second->onset_s < 0.5 * period_s;
+      if (!same_activation) {
+        by_crest.emplace_back(crest, burst);
+        continue;
+      }
+      ++lags.bursts_sharing_a_crest;
+      if (burst->area > by_crest.back().second->area) by_crest.back().second = burst;
+    }
+    for (const auto& [crest, kept] : by_crest) {
+      const core::Burst& burst = *kept;
       CycleLag lag;
       lag.onset_s = burst.onset_s;
-      lag.t_max_convex_s = *peak;
-      lag.lag_cycles = core::phase_lag_cycles(burst.onset_s, *peak, period_s);
+      lag.t_max_convex_s = crest;
+      lag.lag_cycles = core::phase_lag_cycles(burst.onset_s, crest, period_s);
       if (!burst.open) {
         lag.offset_s = burst.offset_s;
-        lag.offset_lag_cycles = core::phase_lag_cycles(burst.offset_s, *peak, period_s);
+        lag.offset_lag_cycles = core::phase_lag_cycles(burst.offset_s, crest, period_s);
       }
       lags.cycles.push_back(lag);
     }

@@ -75,10 +75,14 @@ struct CycleLag {
 struct ElectrodeLags {
   Electrode electrode;
   std::vector<double> max_convex_times_s;  // all maxima found at s for this side
-  std::vector<CycleLag> cycles;            // one per matched onset
-  CircularStats onset_lag;                 // cycles
-  CircularStats offset_lag;                // cycles
-  std::string note;                        // why an electrode has no lags, when it has none
+  std::vector<CycleLag> cycles;            // one per matched onset (one onset per crest)
+  // Bursts matched to a convexity maximum that a larger burst (by area) of this electrode also
+  // matched: left out, so that a noise burst or a split burst does not enter a crest's cycle
+  // twice (a 38 ms noise burst 66 ms before a real one had moved v_EMG/v_curvature by 6 %).
+  int bursts_sharing_a_crest = 0;
+  CircularStats onset_lag;   // cycles
+  CircularStats offset_lag;  // cycles
+  std::string note;          // why an electrode has no lags, when it has none
 };
 
 struct PhaseLagOptions {

@@ -152,6 +152,36 @@ TEST(MeasuredLags, RecoverPlacedLagsPerElectrode) {
   }
 }
 
+TEST(MeasuredLags, OneBurstPerCrestTheLargestKept) {
+  // Constructed: the placed bursts of RecoverPlacedLagsPerElectrode (area 1), plus before each a
+  // small one (area 0.1) 0.1 cycles earlier, matched to the same crest. The small ones are left
+  // out and counted; the lags are the placed ones, exactly as without them.
+  const Trial trial;
+  const auto field = trial.curvature();
+  const auto electrodes = five_electrodes(trial, core::Side::left);
+  auto bursts = place_bursts(trial, electrodes);
+  for (auto& b : bursts) b.area = 1.0;
+  const std::size_t placed = bursts.size();
+  for (std::size_t i = 0; i < placed; ++i) {
+    core::Burst noise = bursts[i];
+    noise.onset_s -= 0.1 * trial.period();
+    noise.offset_s = noise.onset_s + 0.05 * trial.period();
+    noise.area = 0.1;
+    if (noise.onset_s > 0.0) bursts.push_back(noise);
+  }
+  const auto cycles = cut_cycles(0.0, trial.duration_s, trial.period(), 0.0);
+  const auto lags = measure_phase_lags(field, trial.period(), electrodes, bursts, cycles);
+  int left_out = 0;
+  for (const auto& e : lags) {
+    left_out += e.bursts_sharing_a_crest;
+    EXPECT_NEAR(e.onset_lag.mean, true_lag(e.electrode.s_svl), 1e-3) << e.electrode.name;
+    EXPECT_LT(e.onset_lag.sd, 1e-3) << e.electrode.name;
+    for (std::size_t k = 1; k < e.cycles.size(); ++k)
+      EXPECT_NE(e.cycles[k].t_max_convex_s, e.cycles[k - 1].t_max_convex_s);
+  }
+  EXPECT_EQ(std::size_t(left_out), bursts.size() - placed);
+}
+
 TEST(MeasuredLags, LagNearHalfCycleStaysTogether) {
   // Constructed: lag 0.49 cycles with ±0.02 jitter straddles the wrap; the circular mean stays at
   // ≈ 0.49 (not ≈ 0) and the SD stays ≈ 0.02.
