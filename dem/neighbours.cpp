@@ -43,9 +43,16 @@ void Engine::build_neighbours() {
   }
   const double skin = options_.skin_m;
   cell_size_ = 2.0 * r_max + skin;
+  // Cell dimension d is the grains' axis axis[d], the longest extent outermost (d = 2): the thread
+  // blocks are contiguous in cell order, so they meet across the bed's smallest cross-section. A
+  // bed 20 × 10 cm wide and 2.8 cm deep, numbered height outermost, was split by a horizontal
+  // plane of 200 cm², whose crossing pairs a thread computes apart from its rows; numbered length
+  // outermost, a vertical one of 28 cm². Ties keep z outermost, then y.
+  int axis[3] = {0, 1, 2};
+  std::stable_sort(axis, axis + 3, [&](int a, int b) { return hi[a] - lo[a] < hi[b] - lo[b]; });
   double cell_length[3];
   for (int d = 0; d < 3; ++d) {
-    const double extent = hi[d] - lo[d];
+    const double extent = hi[axis[d]] - lo[axis[d]];
     cells_[d] = std::max(1, int(std::min(1024.0, std::floor(extent / cell_size_))));
     cell_length[d] = std::max(cell_size_, extent / cells_[d]);
   }
@@ -54,7 +61,7 @@ void Engine::build_neighbours() {
     const double q[3] = {p_.x[i], p_.y[i], p_.z[i]};
     int c[3];
     for (int d = 0; d < 3; ++d) {
-      c[d] = std::clamp(int((q[d] - lo[d]) / cell_length[d]), 0, cells_[d] - 1);
+      c[d] = std::clamp(int((q[axis[d]] - lo[axis[d]]) / cell_length[d]), 0, cells_[d] - 1);
     }
     return (c[2] * cells_[1] + c[1]) * cells_[0] + c[0];
   };
@@ -125,6 +132,7 @@ void Engine::build_neighbours() {
     std::vector<int> candidates;
     for (int i = first; i < last; ++i) {
       int touching = 0;
+      // Cell coordinates in the cell dimensions (axis[] above), innermost first.
       const int c = cell_of_[i];
       const int cx = c % cells_[0], cy = (c / cells_[0]) % cells_[1],
                 cz = c / (cells_[0] * cells_[1]);
