@@ -428,6 +428,10 @@ void validate(const BurstOptions& o, double fs_hz, double duration_s) {
   if (o.min_run_ms < 0 || !std::isfinite(o.min_run_ms)) {
     throw core::InputError("", "min_run_ms", core::format_value(o.min_run_ms), "a duration >= 0");
   }
+  if (o.long_window_ms < 0 || !std::isfinite(o.long_window_ms)) {
+    throw core::InputError("", "long_window_ms", core::format_value(o.long_window_ms),
+                           "0 (off) or a window in ms");
+  }
   if (o.min_gap_ms < 0 || !std::isfinite(o.min_gap_ms)) {
     throw core::InputError("", "--min-gap-ms", core::format_value(o.min_gap_ms), "a duration >= 0");
   }

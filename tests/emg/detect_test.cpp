@@ -271,6 +271,9 @@ TEST(Detect, DivisionStyleOptionsAreInputErrors) {
   bad.hum_block_s = 0;
   expect_field(bad, "hum_block_s");
   bad = {};
+  bad.long_window_ms = -80;
+  expect_field(bad, "long_window_ms");
+  bad = {};
   bad.hum_detect_ratio = 0.5;
   expect_field(bad, "hum_detect_ratio");
   bad = {};
