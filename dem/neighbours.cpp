@@ -201,8 +201,8 @@ void Engine::build_blocks() {
   const int count = std::max(1, std::min(threads_, n));
   // Boundaries balance the work: per grain its listed pairs (each tested for contact), its
   // touching ones and wall contacts (the contact law: several times the test) and its own update.
-  // Listed pairs alone split a bed whose contacts crowd at the bottom (the cell order is z-major)
-  // into a bottom block with most of the contact work.
+  // Listed pairs alone split a bed whose contacts crowd at the bottom into a bottom block with
+  // most of the contact work, when height is the outermost cell dimension (a tall column).
   constexpr double kPerTouching = 4.0, kPerGrain = 2.0;
   b.start.assign(std::size_t(count) + 1, n);
   b.start[0] = 0;
@@ -212,8 +212,8 @@ void Engine::build_blocks() {
     const double touching = row_touching_.size() == std::size_t(n) ? row_touching_[i] : 0;
     work_before[std::size_t(i) + 1] =
         work_before[std::size_t(i)] + listed + kPerTouching * touching + kPerGrain;
-    // A wall contact runs the same contact law (the fused walls of finish_block): the floor's
-    // all fall in the lowest block.
+    // A wall contact runs the same contact law (the fused walls of finish_block); an end wall's
+    // all fall in one block.
     for (const Wall& w : walls_) {
       const double dist = dot(Vec3{p_.x[i], p_.y[i], p_.z[i]} - w.point, w.normal);
       if (dist < p_.radius[i]) work_before[std::size_t(i) + 1] += kPerTouching;
