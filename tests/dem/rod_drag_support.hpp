@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -19,18 +20,20 @@ inline std::filesystem::path dem_scene_path(const std::string& name) {
   return scincus::testing::source_dir() / "dem" / "scenes" / name;
 }
 
-// A slab prepared once per scene file and shared by its drags.
+// A slab prepared once per scene file (and bed seed, 0: the scene's own) and shared by its drags.
 struct SpeedBed {
-  explicit SpeedBed(const std::string& name) : scene(load_scene(dem_scene_path(name))) {
+  SpeedBed(const std::string& name, unsigned seed) : scene(load_scene(dem_scene_path(name))) {
+    if (seed != 0) scene.bed.seed = seed;
     grains = prepare_bed(scene, generate_grains(scene), 1).grains;
   }
   Scene scene;
   Particles grains;
 };
-inline const SpeedBed& speed_bed(const std::string& name) {
-  static std::map<std::string, SpeedBed> beds;
-  auto it = beds.find(name);
-  if (it == beds.end()) it = beds.emplace(name, SpeedBed(name)).first;
+inline const SpeedBed& speed_bed(const std::string& name, unsigned seed = 0) {
+  static std::map<std::pair<std::string, unsigned>, SpeedBed> beds;
+  const auto key = std::make_pair(name, seed);
+  auto it = beds.find(key);
+  if (it == beds.end()) it = beds.emplace(key, SpeedBed(name, seed)).first;
   return it->second;
 }
 
@@ -38,8 +41,8 @@ inline const SpeedBed& speed_bed(const std::string& name) {
 // the start-up transient; the rest is block-averaged (10 blocks) for the mean and its error. The
 // run must pass the overlap gate (p99 ≤ 1 % of a radius, the maximum below 5 %).
 inline SeriesMean steady_drag(const std::string& scene, double speed_m_s, double travel_m = 0.022,
-                              double settle_m = 0.01, double depth_m = 0.0) {
-  const SpeedBed& bed = speed_bed(scene);
+                              double settle_m = 0.01, double depth_m = 0.0, unsigned seed = 0) {
+  const SpeedBed& bed = speed_bed(scene, seed);
   Scene s = bed.scene;
   s.intruders[0].speed_m_s = speed_m_s;
   if (depth_m > 0.0) s.intruders[0].depth_m = depth_m;
