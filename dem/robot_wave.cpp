@@ -24,11 +24,7 @@ Extent measure(int n, double xi, double beta0) {
   double along = 0.0, across = 0.0;
   std::vector<double> phi(static_cast<std::size_t>(n));
   for (int q = 0; q < kPhases; ++q) {
-    const double phase = core::kTwoPi * q / kPhases;
-    phi[0] = 0.0;
-    for (int i = 1; i < n; ++i)
-      phi[std::size_t(i)] =
-          phi[std::size_t(i - 1)] + beta0 * xi * std::sin(core::kTwoPi * xi * i / n - phase);
+    robot_segment_directions(beta0, xi, core::kTwoPi * q / kPhases, phi);
     double mean = 0.0;
     for (double a : phi) mean += a;
     mean /= n;
@@ -48,6 +44,16 @@ Extent measure(int n, double xi, double beta0) {
 
 }  // namespace
 
+void robot_segment_directions(double beta0_rad, double xi, double phase, std::vector<double>& phi) {
+  const int n = int(phi.size());
+  if (n == 0) return;
+  phi[0] = 0.0;
+  for (int i = 1; i < n; ++i) {
+    phi[std::size_t(i)] =
+        phi[std::size_t(i - 1)] + beta0_rad * xi * std::sin(core::kTwoPi * xi * i / n - phase);
+  }
+}
+
 RobotWave robot_wave(int segments, double xi, double a_over_lambda, double beta0_rad) {
   // β0 = 2 θmax sin(πξ/N) / ξ: the joint angle of neighbouring segments whose directions are
   // θmax sin(·) a phase 2πξ/N apart.
@@ -55,11 +61,11 @@ RobotWave robot_wave(int segments, double xi, double a_over_lambda, double beta0
   double theta = beta0_rad / per_angle;
   if (beta0_rad <= 0.0 && a_over_lambda > 0.0) {
     double lo = 0.0, hi = kMaxAngle;
-    if (measure(segments, xi, hi * per_angle).a_over_lambda < a_over_lambda)
-      throw core::InputError(
-          "", "swimmer.a_over_lambda", core::format_value(a_over_lambda),
-          "at most " + core::format_value(measure(segments, xi, hi * per_angle).a_over_lambda) +
-              " for the robot form (a serpenoid short of self-contact)");
+    const double reachable = measure(segments, xi, hi * per_angle).a_over_lambda;
+    if (reachable < a_over_lambda)
+      throw core::InputError("", "swimmer.a_over_lambda", core::format_value(a_over_lambda),
+                             "at most " + core::format_value(reachable) +
+                                 " for the robot form (a serpenoid short of self-contact)");
     for (int it = 0; it < 60; ++it) {
       const double mid = 0.5 * (lo + hi);
       (measure(segments, xi, mid * per_angle).a_over_lambda < a_over_lambda ? lo : hi) = mid;

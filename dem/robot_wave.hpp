@@ -2,6 +2,8 @@
 // amplitude-to-wavelength ratio, and the wavelength that the wave efficiency divides by.
 #pragma once
 
+#include <vector>
+
 namespace scincus::dem {
 
 // β_i = β0 ξ sin(2π ξ i / N − 2π f t) makes the segment directions sinusoidal in arc length (a
@@ -15,6 +17,11 @@ struct RobotWave {
   double lambda_over_length = 0.0;  // lab-frame λ / body length (projected length per wave)
   double a_over_lambda = 0.0;       // lab-frame A/λ of the shape
 };
+
+// The segment directions of the robot formula at phase 2π f t, into phi (its size is the segment
+// count N): phi[0] = 0, phi[i] = phi[i−1] + β_i with β_i = β0 ξ sin(2π ξ i / N − phase), joint i
+// between segments i−1 and i (docs/REFERENCE.md §4).
+void robot_segment_directions(double beta0_rad, double xi, double phase, std::vector<double>& phi);
 
 // Steps: (1) if beta0_rad > 0 measure the shape it gives; (2) otherwise bisect θmax until the
 // shape's lab A/λ equals a_over_lambda. The shape is measured over one period at the joint points:

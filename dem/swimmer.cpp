@@ -69,13 +69,7 @@ class SwimmerModel {
         phi[k] = std::atan2(a.y() - b.y(), a.x() - b.x());
       }
     } else if (s_.wave == WaveForm::robot) {
-      // β_i = β0 ξ sin(2π ξ i / N − 2π f t), joint i between segments i−1 and i.
-      phi[0] = 0.0;
-      for (int i = 1; i < n; ++i) {
-        phi[i] =
-            phi[i - 1] +
-            beta0_ * s_.xi * std::sin(core::kTwoPi * s_.xi * i / n - core::kTwoPi * s_.f_hz * t);
-      }
+      robot_segment_directions(beta0_, s_.xi, core::kTwoPi * s_.f_hz * t, phi);
     }
     double mean = 0.0;
     for (double a : phi) mean += a;
