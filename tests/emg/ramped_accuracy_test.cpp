@@ -44,6 +44,14 @@ Signed signed_errors(const testing::RampedEmg& record, const core::BurstTable& f
   return out;
 }
 
+// Whether any found burst overlaps truth burst t on its channel.
+bool found_on_its_channel(const core::BurstTable& found, const core::Burst& t) {
+  return std::any_of(found.begin(), found.end(), [&](const core::Burst& d) {
+    return d.channel == t.channel &&
+           std::min(d.offset_s, t.offset_s) > std::max(d.onset_s, t.onset_s);
+  });
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
   std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(v.size() / 2), v.end());
@@ -110,12 +118,8 @@ TEST(RampedEmg, OnsetAccuracyAt10And3Db) {
       median_burst = median(ratios);
       for (std::size_t j = 0; j < record.truth.size(); ++j) {
         const auto& t = record.truth[j];
-        bool any = false;
-        for (const auto& d : found) {
-          any |= d.channel == t.channel &&
-                 std::min(d.offset_s, t.offset_s) > std::max(d.onset_s, t.onset_s);
-        }
-        if (!any) strongest_missed = std::max(strongest_missed, ratios[j]);
+        if (!found_on_its_channel(found, t))
+          strongest_missed = std::max(strongest_missed, ratios[j]);
       }
       EXPECT_LT(strongest_missed, median_burst) << label;
     }
@@ -159,6 +163,99 @@ TEST(RampedEmg, OnsetErrorBySplitRise) {
   ASSERT_GT(long_rises.size(), 40u);
   EXPECT_LE(std::abs(median(short_rises)), 0.5e-3);
   EXPECT_LE(median(long_rises), 3e-3);
+}
+
+// The reference: an energy detector that is TOLD where each burst is (an oracle, written here and
+// sharing nothing with emg/long_window_energy.hpp). It finds a truth burst of L samples when the
+// mean square of the filtered channel over the burst's own extent stands h SDs above the mean
+// square of L-sample windows of the same channel's rest (their empirical mean and SD; the rest
+// is every sample 20 ms clear of a truth burst, joined end to end, windows every L/4 samples). No
+// detector that must also find where the bursts are can beat it at the same h; what scincus misses
+// beyond it is what the search costs. Per channel: the oracle's misses, and scincus's misses among
+// the bursts the oracle finds.
+struct OracleCount {
+  int truth = 0, oracle_missed = 0, missed = 0, missed_beyond_oracle = 0;
+};
+OracleCount count_against_oracle(const testing::RampedEmg& record, const core::BurstTable& found,
+                                 double h) {
+  OracleCount out;
+  const auto& recording = record.recording;
+  const double fs = recording.fs_hz;
+  const std::size_t n = std::size_t(recording.sample_count());
+  const std::size_t clear = std::size_t(0.020 * fs);
+  for (int c = 0; c < recording.channel_count(); ++c) {
+    std::vector<double> x(recording.samples.row(c).data(), recording.samples.row(c).data() + n);
+    filter_channel(x, fs, BurstOptions{});
+    std::vector<double> prefix(n + 1, 0.0);  // prefix sums of x²
+    for (std::size_t i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + x[i] * x[i];
+    std::vector<char> busy(n, 0);  // within `clear` of a truth burst on this channel
+    for (const auto& t : record.truth) {
+      if (t.channel != c) continue;
+      const std::size_t a = std::size_t(t.onset_s * fs), b = std::size_t(t.offset_s * fs);
+      for (std::size_t i = a > clear ? a - clear : 0; i < std::min(n, b + clear); ++i) busy[i] = 1;
+    }
+    std::vector<double> quiet_prefix(1, 0.0);  // prefix sums of x² over the burst-free samples
+    for (std::size_t i = 0; i < n; ++i)
+      if (!busy[i]) quiet_prefix.push_back(quiet_prefix.back() + x[i] * x[i]);
+    const std::size_t quiet = quiet_prefix.size() - 1;
+    for (const auto& t : record.truth) {
+      if (t.channel != c) continue;
+      ++out.truth;
+      const std::size_t a = std::size_t(t.onset_s * fs), b = std::size_t(t.offset_s * fs);
+      const std::size_t length = b - a;
+      double sum = 0.0, sum_sq = 0.0;
+      int windows = 0;
+      for (std::size_t i = 0; i + length <= quiet; i += std::max<std::size_t>(1, length / 4)) {
+        const double m = (quiet_prefix[i + length] - quiet_prefix[i]) / double(length);
+        sum += m;
+        sum_sq += m * m;
+        ++windows;
+      }
+      EXPECT_GT(windows, 200) << "too little rest for the oracle's null on channel " << c;
+      if (windows < 2) continue;
+      const double mean = sum / windows, sd = std::sqrt(sum_sq / windows - mean * mean);
+      const bool oracle_finds = (prefix[b] - prefix[a]) / double(length) >= mean + h * sd;
+      const bool any = found_on_its_channel(found, t);
+      out.oracle_missed += !oracle_finds;
+      out.missed += !any;
+      out.missed_beyond_oracle += oracle_finds && !any;
+    }
+  }
+  return out;
+}
+
+// At 3 dB this construction's weakest bursts are below what any detector at h = 4 can see: over
+// the seven seeds of docs/emg.md and the seven held out, the oracle above misses 1.25 % and
+// 1.88 % of them. scincus misses 2.29 % and 2.59 %; 1.08 % and 0.88 % are bursts the oracle
+// finds (about two thirds of them have under 2× the rest's power above spike_reject_hz, the
+// spike rule's bar; the rest are lost in the search or to refinement). Asserted: what
+// scincus misses beyond the oracle stays under 1.5 % of the bursts on each set (without the long
+// window, emg/long_window_energy.hpp, it is 4.95 % and 4.13 %).
+TEST(RampedEmg, MissesBeyondAnOracleEnergyDetectorAreFewAt3Db) {
+  for (unsigned first : {10u, 710u}) {
+    OracleCount total;
+    for (unsigned k = 0; k < 7; ++k) {
+      RampedEmgOptions o;
+      o.fs_hz = 4000.0;
+      o.snr_db = 3.0;
+      o.seed = first + 100 * k;
+      const auto record = make_ramped_emg(o);
+      BurstOptions options;
+      const auto count =
+          count_against_oracle(record, analyze_emg(record.recording, options).bursts(), options.h);
+      total.truth += count.truth;
+      total.oracle_missed += count.oracle_missed;
+      total.missed += count.missed;
+      total.missed_beyond_oracle += count.missed_beyond_oracle;
+    }
+    std::printf(
+        "[ ramped 3 dB, seeds %u + 100k ] %d bursts: oracle misses %d (%.2f %%), scincus %d "
+        "(%.2f %%), %d of them found by the oracle (%.2f %%)\n",
+        first, total.truth, total.oracle_missed, 100.0 * total.oracle_missed / total.truth,
+        total.missed, 100.0 * total.missed / total.truth, total.missed_beyond_oracle,
+        100.0 * total.missed_beyond_oracle / total.truth);
+    EXPECT_LE(double(total.missed_beyond_oracle), 0.015 * total.truth) << "seeds from " << first;
+  }
 }
 
 }  // namespace
