@@ -182,7 +182,8 @@ void run_emg(const EmgArguments& args) {
                           {"offset_at_bound", flags.offset_at_bound},
                           {"merged_after_refine", flags.merged},
                           {"hysteresis", flags.hysteresis},
-                          {"long_window", flags.long_window}});
+                          {"long_window", flags.long_window},
+                          {"low_frequency", flags.low_frequency}});
       }
       channels.push_back({{"name", c.name},
                           {"fs_hz", c.fs_hz},

@@ -13,17 +13,16 @@
 #include "emg/edge_refinement.hpp"
 #include "emg/envelope.hpp"
 #include "emg/filters.hpp"
+#include "emg/highband_power.hpp"
 #include "emg/hysteresis_extent.hpp"
 #include "emg/long_window_energy.hpp"
+#include "emg/low_frequency_burst.hpp"
 #include "emg/spectra.hpp"
 
 namespace scincus::emg {
 namespace {
 
-// Buffers of highband_power and of edge refinement, one set per thread (core/thread_scratch.hpp).
-struct HighbandScratch {
-  std::vector<double> segment;
-};
+// Buffers of edge refinement, one set per thread (core/thread_scratch.hpp).
 struct EdgeScratch {
   std::vector<double> segment;
 };
@@ -233,22 +232,11 @@ std::vector<Interval> bonato_intervals(const std::vector<double>& x, double sigm
   return intervals;
 }
 
-// Mean square of x[start, end) after a causal high-pass, run from `lead`
-// samples earlier so its start-up transient has died out (power needs no zero phase).
-double highband_power(const std::vector<double>& x, std::size_t start, std::size_t end,
-                      const Sos& highpass, std::size_t lead) {
-  const std::size_t from = start > lead ? start - lead : 0;
-  std::vector<double>& segment = core::thread_scratch<HighbandScratch>().segment;
-  segment.assign(x.begin() + std::ptrdiff_t(from), x.begin() + std::ptrdiff_t(end));
-  sosfilt(highpass, segment);
-  double ss = 0.0;
-  for (std::size_t i = start - from; i < segment.size(); ++i) ss += segment[i] * segment[i];
-  return ss / double(std::max<std::size_t>(1, end - start));
-}
-
-// Drops candidates without broadband power (see BurstOptions::spike_reject_hz); returns how many.
+// Drops candidates without broadband power (see BurstOptions::spike_reject_hz), into `rejected`
+// when given; returns how many.
 int reject_spikes(std::vector<Interval>& intervals, const std::vector<double>& filtered,
-                  RestWindow rest, double fs_hz, const BurstOptions& options) {
+                  RestWindow rest, double fs_hz, const BurstOptions& options,
+                  std::vector<Interval>* rejected = nullptr) {
   if (options.spike_reject_hz <= 0 || intervals.empty()) return 0;
   const Sos highpass =
       butterworth(FilterKind::highpass, 8, options.spike_reject_hz, 0, fs_hz, "spike_reject_hz");
@@ -256,8 +244,12 @@ int reject_spikes(std::vector<Interval>& intervals, const std::vector<double>& f
   const double rest_power = highband_power(filtered, rest.start, rest.end, highpass, lead);
   const std::size_t before = intervals.size();
   std::erase_if(intervals, [&](const Interval& iv) {
-    return !(highband_power(filtered, iv.onset, iv.offset, highpass, lead) >=
-             options.spike_power_ratio * rest_power);
+    if (highband_power(filtered, iv.onset, iv.offset, highpass, lead) >=
+        options.spike_power_ratio * rest_power) {
+      return false;
+    }
+    if (rejected) rejected->push_back(iv);
+    return true;
   });
   return int(before - intervals.size());
 }
@@ -602,15 +594,47 @@ ChannelBursts detect_filtered(const std::vector<double>& filtered, double fs_hz,
              candidate.onset < iv.offset + min_gap;
     });
   };
-  std::vector<Interval> runs, extents, seeds;
+  std::vector<Interval> runs, extents, seeds, low_frequency_kept;
   if (hysteresis_on) runs = intervals;
   result.rejected_spikes = reject_spikes(intervals, filtered, rest, fs_hz, options);
   std::vector<BurstFlags> flags(intervals.size());
-  // Candidates from a slower statistic: those passing the spike rule as a whole join the bursts,
-  // merged where they come closer than min_gap (the kept ones stay in `more`, for the flags).
+  auto long_enough = [&] {
+    std::vector<Interval> found;
+    for (const Interval& iv : intervals)
+      if (iv.offset - iv.onset >= min_duration) found.push_back(iv);
+    return found;
+  };
+  const bool long_window_on =
+      options.method == Method::threshold && options.long_window_ms > options.min_duration_ms;
+  // The second hearing for what the spike rule rejects (emg/low_frequency_burst.hpp), built at
+  // its first candidate. Its level is the long window's where the envelope found no burst.
+  const bool second_hearing_on =
+      long_window_on && options.low_frequency_bursts && options.spike_reject_hz > 0;
+  std::vector<Interval> envelope_bursts;
+  std::optional<LowFrequencyBurstTest> low_frequency;
+  auto second_hearing = [&]() -> const LowFrequencyBurstTest& {
+    if (!low_frequency) {
+      const LongWindowEnergy background(filtered, rest.start, rest.end,
+                                        samples_of(options.long_window_ms, fs_hz), options.h,
+                                        envelope_bursts, min_gap);
+      low_frequency.emplace(filtered, rest.start, rest.end, background.level(), fs_hz, options);
+    }
+    return *low_frequency;
+  };
+  // Candidates from a slower statistic: those passing the spike rule as a whole (or, failing it,
+  // the low-frequency test) join the bursts, merged where they come closer than min_gap (the kept
+  // ones stay in `more`, for the flags).
   auto add_candidates = [&](std::vector<Interval>& more) {
     if (more.empty()) return;
-    result.rejected_spikes += reject_spikes(more, filtered, rest, fs_hz, options);
+    std::vector<Interval> failed;
+    result.rejected_spikes +=
+        reject_spikes(more, filtered, rest, fs_hz, options, second_hearing_on ? &failed : nullptr);
+    for (const Interval& iv : failed) {
+      if (!second_hearing().accepts(filtered, iv)) continue;
+      more.push_back(iv);
+      low_frequency_kept.push_back(iv);
+      --result.rejected_spikes;
+    }
     intervals.insert(intervals.end(), more.begin(), more.end());
     std::sort(intervals.begin(), intervals.end(),
               [](const Interval& a, const Interval& b) { return a.onset < b.onset; });
@@ -618,6 +642,7 @@ ChannelBursts detect_filtered(const std::vector<double>& filtered, double fs_hz,
     merge_close(intervals, flags, min_gap);
   };
   merge_close(intervals, flags, min_gap);
+  if (second_hearing_on) envelope_bursts = long_enough();
   if (hysteresis_on) {
     // Runs that make no burst (too short once merged, or too weak above spike_reject_hz on their
     // own): their extent on the slower statistic, above the lower threshold
@@ -641,14 +666,11 @@ ChannelBursts detect_filtered(const std::vector<double>& filtered, double fs_hz,
   // min_duration (BioSPPy's emg.txt at its documented 500 ms gained a burst outside its activity
   // windows from an 80 ms window).
   std::optional<LongWindowEnergy> energy;
-  if (options.method == Method::threshold && options.long_window_ms > options.min_duration_ms) {
+  if (long_window_on) {
     // Long weak bursts that neither statistic above saw (emg/long_window_energy.hpp), judged by
     // the spike rule as a whole like the hysteresis extents.
-    std::vector<Interval> found;
-    for (const Interval& iv : intervals)
-      if (iv.offset - iv.onset >= min_duration) found.push_back(iv);
     energy.emplace(filtered, rest.start, rest.end, samples_of(options.long_window_ms, fs_hz),
-                   options.h, found, min_gap);
+                   options.h, long_enough(), min_gap);
     for (const Interval& candidate : energy->candidates()) {
       if (!reaches_a_burst(intervals, candidate)) seeds.push_back(candidate);
     }
@@ -666,6 +688,7 @@ ChannelBursts detect_filtered(const std::vector<double>& filtered, double fs_hz,
   for (std::size_t i = 0; i < intervals.size(); ++i) {
     flags[i].hysteresis = overlaps_any(extents, intervals[i]);
     flags[i].long_window = overlaps_any(seeds, intervals[i]);
+    flags[i].low_frequency = overlaps_any(low_frequency_kept, intervals[i]);
   }
   if (options.refine) {
     refine_intervals(intervals, flags, filtered, rest, fs_hz, options, one_sided);

@@ -82,6 +82,11 @@ struct BurstOptions {
   // broadband; QRS-like spikes put their energy below ~40 Hz, so they raise only the low band.
   double spike_reject_hz = 100.0;  // 0 = off; must lie below band_high_hz
   double spike_power_ratio = 2.0;
+  // A candidate of the slower statistics (hysteresis, long window) that the ECG rule rejects is
+  // still a burst when it stands out in-band against a chi-square null, rises above
+  // spike_reject_hz and has EMG's spectral shape (emg/low_frequency_burst.hpp). Needs the long
+  // window (its level) and the ECG rule on.
+  bool low_frequency_bursts = true;
   bool refine = true;  // move each onset/offset to the start of its rise (emg/edge_refinement.hpp)
   double refine_window_ms = 40.0;  // search half-width around the detected crossing
   bool median_frequency = true;    // Welch median frequency of each burst (FFTW)
@@ -122,6 +127,8 @@ struct BurstOptions {
     v("spike_reject_hz", spike_reject_hz,
       "keep candidates with power above this frequency (0 = off), Hz");
     v("spike_power_ratio", spike_power_ratio, "their power there over the rest window's, at least");
+    v("low_frequency_bursts", low_frequency_bursts,
+      "give slower-statistic candidates failing that rule a second test (low-frequency EMG)");
     v("refine", refine, "refine onsets/offsets at the maximum-likelihood variance change point");
     v("refine_window_ms", refine_window_ms, "refinement search half-width, ms");
     v("median_frequency", median_frequency, "compute each burst's median frequency");
@@ -144,6 +151,8 @@ struct BurstFlags {
   bool hysteresis = false;
   // Found by the long-window mean square (emg/long_window_energy.hpp) alone.
   bool long_window = false;
+  // Failed the ECG rule and was kept by the low-frequency test (emg/low_frequency_burst.hpp).
+  bool low_frequency = false;
 };
 
 struct ChannelBursts {

@@ -18,7 +18,11 @@ std::vector<double> block_mean_square(std::span<const double> x, std::size_t ste
                                       std::size_t blocks) {
   const std::size_t n = x.size(), count = (n + step - 1) / step;
   std::vector<double> sum(count, 0.0);
-  for (std::size_t i = 0; i < n; ++i) sum[i / step] += x[i] * x[i];
+  for (std::size_t j = 0; j < count; ++j) {  // block by block: no division per sample
+    double s = 0.0;
+    for (std::size_t i = j * step, end = std::min(n, i + step); i < end; ++i) s += x[i] * x[i];
+    sum[j] = s;
+  }
   std::vector<double> out(count);
   for (std::size_t j = 0; j < count; ++j) {
     const std::size_t lo = j > blocks / 2 ? j - blocks / 2 : 0, hi = std::min(count, lo + blocks);

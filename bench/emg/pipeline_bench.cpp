@@ -114,6 +114,19 @@ BENCHMARK(BM_PipelineHumRemovedNoLongWindow)
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime();
 
+// What the low-frequency test for candidates the spike rule rejects costs (it off, against
+// BM_PipelineHumRemoved).
+void BM_PipelineHumRemovedNoLowFrequency(benchmark::State& state) {
+  const auto& r = hum_record();
+  emg::BurstOptions options;
+  options.low_frequency_bursts = false;
+  for (auto _ : state) benchmark::DoNotOptimize(emg::analyze_emg(r, options));
+  report(state, r);
+}
+BENCHMARK(BM_PipelineHumRemovedNoLowFrequency)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime();
+
 // The same record through the notch method (--config hum_method = "notch": three notches at
 // Q = 100, 4.4 s of padding per end, the hum fit at each end).
 void BM_PipelineHumNotched(benchmark::State& state) {

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "emg/bursts.hpp"
 #include "tests/emg/independent_emg.hpp"
@@ -86,13 +87,13 @@ void expect_gaps_hold(const EmgAnalysis& analysis, double min_gap_s) {
   }
 }
 
-// Criteria (the accuracy targets): ≤ 2 ms median onset error at 10 dB and ≤ 8 ms at 3 dB, ≤ 2 % missed,
-// ≤ 1 false burst per 100 true ones, and at least as good as the reference on the same arrays.
-// The truth onset is the first sample of each 2–5 ms raised-cosine rise; refinement fits a rise
-// on the causal band-pass (emg/edge_refinement.hpp), 1.6–1.7 ms at 10 dB. Before, the step model
-// on the zero-phase signal reached 2.3–2.4 ms, a late bias in the rise (+2.3 ms once the filter's
-// precursor no longer pulled onsets early). Defaults throughout (mains auto): the hum is found and
-// removed per channel. 4 kHz, 30 s, 8 channels at 50 Hz and 4 at 60 Hz.
+// Criteria (the accuracy targets): ≤ 2 ms median onset error at 10 dB and ≤ 8 ms at 3 dB, ≤ 2 %
+// missed, ≤ 1 false burst per 100 true ones, and at least as good as the reference on the same
+// arrays. The truth onset is the first sample of each 2–5 ms raised-cosine rise; refinement fits a
+// rise on the causal band-pass (emg/edge_refinement.hpp), 1.6–1.7 ms at 10 dB. Before, the step
+// model on the zero-phase signal reached 2.3–2.4 ms, a late bias in the rise (+2.3 ms once the
+// filter's precursor no longer pulled onsets early). Defaults throughout (mains auto): the hum is
+// found and removed per channel. 4 kHz, 30 s, 8 channels at 50 Hz and 4 at 60 Hz.
 TEST(IndependentEmg, OnsetAccuracyAt10And3Db) {
   struct Case {
     double snr_db, hum_hz, fs_hz, max_median_ms;
@@ -128,6 +129,38 @@ TEST(IndependentEmg, OnsetAccuracyAt10And3Db) {
         label.c_str(), score.truth, score.median_onset_error_s() * 1e3, score.missed,
         score.false_bursts, reference.median_onset_error_s() * 1e3, reference.missed,
         reference.false_bursts);
+  }
+}
+
+// Wider amplitude spreads than the default log-SD 0.2, at 3 dB, seeds 1–5 (about 2040 bursts per
+// row): log-SD 0.5 without ECG and 0.4 with it. The weakest bursts of these resonator carriers
+// (centres 70–160 Hz) have most of their power below 100 Hz and failed the ECG rule: 65 and 46
+// missed (3.2 % and 2.3 %) before the low-frequency test (emg/low_frequency_burst.hpp), 24 and 19
+// with it. Asserted: ≤ 2 % missed and ≤ 1 false per 100.
+TEST(IndependentEmg, WideAmplitudeSpreadAt3Db) {
+  struct Case {
+    double log_sd, ecg;
+  };
+  for (const Case& k : {Case{0.5, 0.0}, Case{0.4, 8.0}}) {
+    int truth = 0, missed = 0, false_bursts = 0;
+    for (unsigned seed = 1; seed <= 5; ++seed) {
+      IndependentEmgOptions o;
+      o.seed = seed;
+      o.snr_db = 3.0;
+      o.amplitude_log_sd = k.log_sd;
+      o.ecg_amplitude = k.ecg;
+      const auto record = make_independent_emg(o);
+      const auto score =
+          score_independent(record.truth, analyze_emg(record.recording, BurstOptions{}).bursts());
+      truth += score.truth;
+      missed += score.missed;
+      false_bursts += score.false_bursts;
+    }
+    std::printf("[ 3 dB, log-SD %.1f, ECG %.0f ] %d bursts: missed %d (%.2f %%), false %d\n",
+                k.log_sd, k.ecg, truth, missed, 100.0 * missed / truth, false_bursts);
+    ASSERT_GT(truth, 1500);
+    EXPECT_LE(double(missed), 0.02 * truth) << k.log_sd;
+    EXPECT_LE(double(false_bursts), 0.01 * truth) << k.log_sd;
   }
 }
 

@@ -91,11 +91,12 @@ std::vector<double> inband_ratios(const testing::RampedEmg& record, const EmgAna
 // amplitudes fall below half the mean 5 % of the time: a median burst has 6× the rest's in-band
 // power, the weakest tenth under 3.3×). The envelope threshold alone (h = 4) missed 37 of 346
 // (10.7 %); with hysteresis (emg/hysteresis_extent.hpp) 11 (3.2 %), all long and weak (74–261 ms,
-// 1.6–2.8× rest); with the long-window statistic (emg/long_window_energy.hpp) 6 (1.7 %). On six
-// other seeds of this construction it misses 0.9–4.0 % (55 of 2402 over all seven against 148
-// without it; 62 of 2395 on seven seeds kept out of every choice of setting, docs/emg.md): the
-// 2 % holds on this seed, not on every one. Also asserted: only weak bursts are missed, each
-// below the median burst's in-band power.
+// 1.6–2.8× rest); with the long-window statistic (emg/long_window_energy.hpp) 6 (1.7 %); with
+// the low-frequency test (emg/low_frequency_burst.hpp) 5 (1.4 %). On six other seeds of this
+// construction it misses 0.6–3.8 % (43 of 2402 over all seven, 1.8 %, against 148 without the
+// long window; 54 of 2395, 2.3 %, on seven seeds kept out of every choice of setting,
+// docs/emg.md): the 2 % holds on this seed and over the seven, not on every seed. Also asserted:
+// only weak bursts are missed, each below the median burst's in-band power.
 TEST(RampedEmg, OnsetAccuracyAt10And3Db) {
   for (double snr_db : {10.0, 3.0}) {
     RampedEmgOptions o;
@@ -226,11 +227,11 @@ OracleCount count_against_oracle(const testing::RampedEmg& record, const core::B
 
 // At 3 dB this construction's weakest bursts are below what any detector at h = 4 can see: over
 // the seven seeds of docs/emg.md and the seven held out, the oracle above misses 1.25 % and
-// 1.88 % of them. scincus misses 2.29 % and 2.59 %; 1.08 % and 0.88 % are bursts the oracle
-// finds (about two thirds of them have under 2× the rest's power above spike_reject_hz, the
-// spike rule's bar; the rest are lost in the search or to refinement). Asserted: what
-// scincus misses beyond the oracle stays under 1.5 % of the bursts on each set (without the long
-// window, emg/long_window_energy.hpp, it is 4.95 % and 4.13 %).
+// 1.88 % of them. scincus misses 1.79 % and 2.25 %; 0.58 % and 0.54 % are bursts the oracle
+// finds (1.08 % and 0.88 % before the low-frequency test, emg/low_frequency_burst.hpp, when two
+// thirds of them had under 2× the rest's power above spike_reject_hz). Asserted: what scincus
+// misses beyond the oracle stays under 1 % of the bursts on each set (without the long window,
+// emg/long_window_energy.hpp, it is 4.95 % and 4.13 %).
 TEST(RampedEmg, MissesBeyondAnOracleEnergyDetectorAreFewAt3Db) {
   for (unsigned first : {10u, 710u}) {
     OracleCount total;
@@ -254,7 +255,7 @@ TEST(RampedEmg, MissesBeyondAnOracleEnergyDetectorAreFewAt3Db) {
         first, total.truth, total.oracle_missed, 100.0 * total.oracle_missed / total.truth,
         total.missed, 100.0 * total.missed / total.truth, total.missed_beyond_oracle,
         100.0 * total.missed_beyond_oracle / total.truth);
-    EXPECT_LE(double(total.missed_beyond_oracle), 0.015 * total.truth) << "seeds from " << first;
+    EXPECT_LE(double(total.missed_beyond_oracle), 0.01 * total.truth) << "seeds from " << first;
   }
 }
 
