@@ -31,10 +31,6 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-std::size_t samples_of(double ms, double fs_hz) {
-  return std::size_t(std::max(0.0, std::round(ms * 1e-3 * fs_hz)));
-}
-
 // The frequencies the notch method notches: the channel's mains fundamental and the harmonics
 // the options ask for (none unless hum_method = notch and hum is present or forced).
 std::vector<double> notch_frequencies(double fs_hz, const BurstOptions& options,
@@ -355,6 +351,10 @@ int merge_close(std::vector<Interval>& intervals, std::vector<BurstFlags>& flags
 }
 
 }  // namespace
+
+std::size_t samples_of(double ms, double fs_hz) {
+  return std::size_t(std::max(0.0, std::round(ms * 1e-3 * fs_hz)));
+}
 
 std::string_view to_string(Method method) {
   switch (method) {

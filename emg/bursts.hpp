@@ -192,6 +192,9 @@ struct Interval {
   std::size_t offset = 0;
 };
 
+// Whole samples in `ms` milliseconds at fs_hz, rounded (0 for a negative duration).
+std::size_t samples_of(double ms, double fs_hz);
+
 // Runs of x > threshold: runs shorter than min_run (default: min_duration) dropped first, then
 // gaps shorter than min_gap merged, then merged intervals shorter than min_duration dropped (all
 // in samples). Dropping first keeps a noise blip just before a burst from being glued onto it (an

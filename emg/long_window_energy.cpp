@@ -33,12 +33,6 @@ std::vector<double> block_mean_square(std::span<const double> x, std::size_t ste
   return out;
 }
 
-double mean_square(std::span<const double> x) {
-  double sum = 0.0;
-  for (double v : x) sum += v * v;
-  return sum / double(std::max<std::size_t>(1, x.size()));
-}
-
 // Mean square of the rest window and the SD of its W-sample mean square, Gaussian model:
 // var = (2/W²) Σ_{|k|<W} (W − |k|) R(k)², R the biased autocovariance estimate (it tapers the
 // long lags the short rest window measures poorly).

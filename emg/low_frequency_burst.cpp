@@ -10,10 +10,6 @@ namespace scincus::emg {
 
 namespace {
 
-std::size_t samples_of(double ms, double fs_hz) {
-  return std::size_t(std::max(0.0, std::round(ms * 1e-3 * fs_hz)));
-}
-
 // Σ_{|k|<L} (1 − |k|/L) c(k)² for a one-sided sequence c(0), c(1), …: the sum in the variance of
 // the mean of x² over L samples of a Gaussian x with autocovariance c (var = 2/L · this).
 double bartlett_sum(const std::vector<double>& c, double length) {
@@ -28,12 +24,6 @@ double bartlett_sum(const std::vector<double>& c, double length) {
 double chi_square_quantile_over_nu(double nu, double z) {
   const double c = 2.0 / (9.0 * nu);
   return std::pow(std::max(0.0, 1.0 - c + z * std::sqrt(c)), 3.0);
-}
-
-double mean_square(std::span<const double> x) {
-  double sum = 0.0;
-  for (double v : x) sum += v * v;
-  return sum / double(std::max<std::size_t>(1, x.size()));
 }
 
 }  // namespace

@@ -172,6 +172,12 @@ std::vector<double> hilbert_envelope(std::span<const double> x) {
   return result;
 }
 
+double mean_square(std::span<const double> x) {
+  double sum = 0.0;
+  for (double v : x) sum += v * v;
+  return sum / double(std::max<std::size_t>(1, x.size()));
+}
+
 std::vector<double> autocovariance(std::span<const double> x, std::size_t max_lag) {
   const std::size_t m = x.size();
   if (m == 0) return {};

@@ -31,4 +31,7 @@ std::vector<double> hilbert_envelope(std::span<const double> x);
 // m − 1), by FFT (Wiener–Khinchin, zero-padded to at least 2m so that lags do not wrap).
 std::vector<double> autocovariance(std::span<const double> x, std::size_t max_lag);
 
+// (1/m) Σ x_i², the power of a stretch (0 for an empty one).
+double mean_square(std::span<const double> x);
+
 }  // namespace scincus::emg
